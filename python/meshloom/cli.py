@@ -126,9 +126,10 @@ def cmd_airfoil(args) -> int:
     report_path.write_text(json.dumps(report, indent=2) + "\n")
     print(f"wrote {report_path}")
     if args.plot:
-        plot_grids([result.grid], args.plot, title=f"{foil.name} {args.topology}-grid ({args.method})")
+        blocks = result.multiblock().blocks
+        plot_grids(blocks, args.plot, title=f"{foil.name} {args.topology}-grid ({args.method})")
         zoom_path = Path(args.plot).with_name(Path(args.plot).stem + "-wall.png")
-        plot_grids([result.grid], zoom_path, zoom=(-0.05, 1.1, -0.3, 0.3), title=f"{foil.name}: near the wall")
+        plot_grids(blocks, zoom_path, zoom=(-0.05, 1.1, -0.3, 0.3), title=f"{foil.name}: near the wall")
         print(f"wrote {args.plot} and {zoom_path}")
     return 0
 
@@ -162,13 +163,14 @@ def cmd_cascade(args) -> int:
     result = cascade_grid(foil, args.pitch, chord=args.chord, stagger=args.stagger, inlet_angle=args.inlet_angle,
                           outlet_angle=args.outlet_angle, ni=args.ni, nj=args.nj, blade_points=args.blade_points,
                           first_cell=args.first_cell, upstream=args.upstream, downstream=args.downstream,
-                          orthogonal=not args.linear, progress=True)
+                          orthogonal=not args.linear, topology=args.topology, o_thickness=args.o_thickness,
+                          progress=True)
     report = result.report()
     for note in report["notes"]:
         print(f"note: {note}")
     out = Path(args.output)
     _write_structured(result.multiblock, out, args.format)
-    print(f"wrote {out}: {result.grid} (H-grid, stagger {result.stagger:.4g} deg, pitch {args.pitch:g} chords, "
+    print(f"wrote {out}: {len(result.multiblock.blocks)} block(s) ({result.topology}-grid, stagger {result.stagger:.4g} deg, pitch {args.pitch:g} chords, "
           f"{report['seconds'] * 1e3:.0f} ms)")
     keys = ("folded_cells", "max_skew_deg", "max_normal_growth", "wall_orthogonality_max_deviation_deg",
             "wall_orthogonality_max_deviation_deg_orthogonal_part", "first_cell_min", "first_cell_max",
@@ -180,7 +182,8 @@ def cmd_cascade(args) -> int:
     report_path.write_text(json.dumps(report, indent=2) + "\n")
     print(f"wrote {report_path}")
     if args.plot:
-        plot_grids(result.passages(3), args.plot, title=f"{foil.name or 'blade'} cascade: H-grid, three passages")
+        plot_grids(result.passages(3), args.plot,
+                   title=f"{foil.name or 'blade'} cascade: {result.topology}-grid, three passages")
         print(f"wrote {args.plot}")
     return 0
 
@@ -309,9 +312,10 @@ def build_parser() -> argparse.ArgumentParser:
     src.add_argument("--naca", help="NACA 4- or 5-digit designation, e.g. 0012, 2412, 23012")
     src.add_argument("--airfoil", help="airfoil coordinate file (.dat, Selig or Lednicer format)")
     src.add_argument("--blunt-te", action="store_true", help="NACA sections: keep the standard blunt trailing edge")
-    p.add_argument("--topology", default="C", choices=["C", "O"],
-                   help="C: wake cut, the usual choice for sharp trailing edges (default); O: branch cut, "
-                        "closes around blunt trailing edges")
+    p.add_argument("--topology", default="C", choices=["C", "O", "H"],
+                   help="C: wake cut, the usual choice (default; around a blunt trailing edge a base block fills "
+                        "the wake); O: branch cut, closes around blunt trailing edges; H: upper and lower blocks "
+                        "meeting on the cuts ahead of and behind the airfoil (sharp trailing edges)")
     p.add_argument("--ni", type=int, default=350, help="points around the airfoil (and along the wake for C) [350]")
     p.add_argument("--nj", type=int, default=100, help="points from the wall to the farfield [100]")
     p.add_argument("--first-cell", type=float, default=1e-5, help="first-cell height at the wall, chords [1e-5]")
@@ -326,7 +330,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--plot", help="also write a PNG of the grid and its quality (and a near-wall zoom)")
     p.set_defaults(func=cmd_airfoil)
 
-    p = sub.add_parser("cascade", help="H-type grid through a blade-cascade passage",
+    p = sub.add_parser("cascade", help="H- or O-type grid through a blade-cascade passage",
                        description="Grid through one passage of a linear cascade: periodic boundaries one pitch "
                                    "apart (matched point for point), the suction side of one blade and the "
                                    "pressure side of the next as walls, inflow and outflow extensions. x is axial, "
@@ -355,6 +359,10 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--nj", type=int, default=49, help="points across the passage, blade to blade [49]")
     p.add_argument("--blade-points", type=int, help="of the ni points, those on each blade surface [ni / 2]")
     p.add_argument("--first-cell", type=float, default=1e-3, help="first-cell height at the blade walls, chords [1e-3]")
+    p.add_argument("--topology", default="H", choices=["H", "O"],
+                   help="H: one block between the blades (default); O: an O block around the blade (lines leave "
+                        "the wall orthogonally) inside an H block of the passage")
+    p.add_argument("--o-thickness", type=float, default=0.1, help="O topology: thickness of the O block, chords [0.1]")
     p.add_argument("--linear", action="store_true",
                    help="linear TFI only (no Hermite blending: walls not orthogonal, first cell approximate)")
     p.add_argument("-o", "--output", required=True, help="grid file to write")

@@ -129,8 +129,7 @@ def test_airfoil_command_from_a_file_and_y_plus(tmp_path, capsys):
     (["--naca", "0012", "--airfoil", "x.dat"], "exactly one of"),
     (["--naca", "00x2"], "NACA"),
     (["--naca", "0012", "--y-plus", "1"], "needs --reynolds"),
-    (["--naca", "0012", "--method", "layers"], "not available"),
-    (["--naca", "0012", "--blunt-te", "--topology", "C"], "blunt trailing edge"),
+    (["--naca", "0012", "--blunt-te", "--topology", "H"], "blunt one"),
 ])
 def test_airfoil_command_errors(tmp_path, capsys, args, message):
     assert main(["airfoil", *args, "-o", str(tmp_path / "g.x")]) == 2
@@ -245,3 +244,34 @@ def test_segment_help_and_errors(tmp_path, capsys):
     assert "empty" in capsys.readouterr().err
     assert main(["segment", str(image), "-o", str(tmp_path / "m.nii.gz")]) == 2
     assert "give a seed" in capsys.readouterr().err
+
+
+@pytest.mark.parametrize("args,blocks", [
+    (["--topology", "C", "--method", "layers"], 1),
+    (["--topology", "O", "--method", "layers"], 1),
+    (["--topology", "H"], 2),
+    (["--topology", "C", "--blunt-te"], 2),
+    (["--topology", "C", "--blunt-te", "--method", "layers"], 2),
+])
+def test_airfoil_command_new_topologies_and_layers_write_cgns(tmp_path, capsys, args, blocks):
+    out = tmp_path / "g.cgns"
+    assert main(["airfoil", "--naca", "0012", *args, "--ni", "161", "--nj", "41", "--first-cell", "1e-4",
+                 "--farfield", "10", "-o", str(out), "--format", "cgns"]) == 0
+    report = json.loads((tmp_path / "g-report.json").read_text())
+    assert report["folded_cells"] == 0 and len(report["blocks"]) == blocks
+    grid = io.read_cgns(out)
+    assert len(grid.blocks) == blocks
+    grid.check()  # the cuts and interfaces coincide after the round trip
+    assert {"wall", "farfield"} <= {p.kind for p in grid.boundaries}
+
+
+def test_cascade_command_o_topology(tmp_path, capsys):
+    out = tmp_path / "row.cgns"
+    assert main(["cascade", "--naca", "6412", "--pitch", "0.8", "--inlet-angle", "45", "--outlet-angle", "15",
+                 "--topology", "O", "--ni", "121", "--nj", "33", "--first-cell", "2e-3", "-o", str(out),
+                 "--format", "cgns", "--plot", str(tmp_path / "row.png")]) == 0
+    report = json.loads((tmp_path / "row-report.json").read_text())
+    assert report["folded_cells"] == 0 and report["topology"] == "O" and len(report["points"]) == 2
+    grid = io.read_cgns(out)
+    assert len(grid.blocks) == 2 and {p.kind for p in grid.boundaries} == {"wall", "inflow", "outflow", "periodic"}
+    assert (tmp_path / "row.png").read_bytes()[:8] == PNG

@@ -20,19 +20,22 @@ from .airfoil import Airfoil, redistribute
 from .grid import StructuredGrid
 from .elliptic import elliptic
 from .hyperbolic import hyperbolic, layer_distances
+from .layers import successive_layers
 from .multiblock import BoundaryPatch, Connection, MultiBlockGrid
 from .quality import grid_quality
 from .stretching import tanh_one_sided
+from .tfi import tfi
 
 __all__ = ["AirfoilGrid", "airfoil_grid", "TOPOLOGIES", "METHODS"]
 
-TOPOLOGIES = ("C", "O")
-METHODS = ("hyperbolic", "elliptic")
+TOPOLOGIES = ("C", "O", "H")
+METHODS = ("hyperbolic", "elliptic", "layers")
 
 
 @dataclass
 class AirfoilGrid:
-    """A grid around an airfoil with what a solver needs to know about it."""
+    """A grid around an airfoil with what a solver needs to know about it. ``grid`` is the main
+    block (the C or O block, the H-grid's upper block); ``multiblock()`` has all of them."""
 
     grid: StructuredGrid
     airfoil: Airfoil
@@ -44,10 +47,14 @@ class AirfoilGrid:
     cuts: list[tuple[tuple[int, int], tuple[int, int]]]  # j = 0 ranges that coincide point for point
     seconds: float
     notes: list[str] = field(default_factory=list)
+    blocks: MultiBlockGrid | None = None  # H-grids and blunt C-grids: every block, connections, boundaries
+    walls: list[tuple[int, str, tuple[int, int]]] | None = None  # (block, face, range) on the airfoil
 
     def multiblock(self) -> MultiBlockGrid:
-        """The grid with its cut as a connection and named boundaries (wall, farfield, outflow),
+        """The grid with its cuts as connections and named boundaries (wall, farfield, outflow),
         as CGNS and SU2 files need them."""
+        if self.blocks is not None:
+            return self.blocks
         ni = self.grid.points.shape[0]
         if self.topology == "C":
             (a0, a1), (b0, b1) = self.cuts[0]
@@ -64,48 +71,137 @@ class AirfoilGrid:
         grid.check()
         return grid
 
+    def wall_lines(self) -> list[tuple[int, np.ndarray, np.ndarray]]:
+        """(block, wall points, first points off the wall) of every wall range, ends included."""
+        walls = self.walls or [(0, "jmin", self.wall)]
+        blocks = self.multiblock().blocks
+        out = []
+        for n, face, (a, b) in walls:
+            p = blocks[n].points
+            line = {"jmin": (p[:, 0], p[:, 1]), "jmax": (p[:, -1], p[:, -2]),
+                    "imin": (p[0], p[1]), "imax": (p[-1], p[-2])}[face]
+            out.append((n, line[0][a:b + 1], line[1][a:b + 1]))
+        return out
+
     def report(self) -> dict:
         """Quality figures a CFD user checks before running: folds, skew, growth, wall
         orthogonality and first-cell height achieved against requested, farfield distance."""
-        p = self.grid.points
-        q = grid_quality(self.grid)
-        i0, i1 = self.wall
-        wall, first = p[i0:i1 + 1, 0], p[i0:i1 + 1, 1]
-        tangent = np.gradient(wall, axis=0)
-        off = first - wall
-        cross = tangent[:, 0] * off[:, 1] - tangent[:, 1] * off[:, 0]
-        angle = np.degrees(np.arctan2(np.abs(np.einsum("ij,ij->i", tangent, off)), np.abs(cross)))
-        height = np.abs(cross) / np.linalg.norm(tangent, axis=1)
-        normal_spacing = np.linalg.norm(np.diff(p, axis=1), axis=-1)
-        growth = normal_spacing[:, 1:] / normal_spacing[:, :-1] - 1
+        multi = self.multiblock()
+        qualities = [grid_quality(b) for b in multi.blocks]
+        angles, heights = [], []
+        for _, wall, first in self.wall_lines():
+            tangent = np.gradient(wall, axis=0)
+            off = first - wall
+            cross = tangent[:, 0] * off[:, 1] - tangent[:, 1] * off[:, 0]
+            angle = np.degrees(np.arctan2(np.abs(np.einsum("ij,ij->i", tangent, off)), np.abs(cross)))
+            angles.append(angle[1:-1])  # the edges are corners
+            heights.append((np.abs(cross) / np.linalg.norm(tangent, axis=1))[1:-1])
+        angle, height = np.concatenate(angles), np.concatenate(heights)
+        growths = []
+        for n, b in enumerate(multi.blocks):
+            faces = [f for k, f, _ in (self.walls or [(0, "jmin", None)]) if k == n and f[0] == "j"]
+            if faces:  # along the wall-normal lines, outward
+                p = b.points if faces[0] == "jmin" else b.points[:, ::-1]
+                spacing = np.linalg.norm(np.diff(p, axis=1), axis=-1)
+                growths.append(spacing[:, 1:] / spacing[:, :-1] - 1)
+        growth = np.concatenate(growths)
         surface = self.airfoil.points
-        outer = p[:, -1]
+        outer = np.concatenate([_patch_points(multi, p) for p in multi.boundaries if p.kind == "farfield"])
         far = np.min(np.linalg.norm(outer[:, None, :] - surface[None, ::4, :], axis=-1), axis=1)
-        skew = q.fields["max_angle_deviation_deg"]
+        skew = [q.fields["max_angle_deviation_deg"] for q in qualities]
+        edge_cells = self._edge_cells()
+        skew_off_edges = [np.delete(s, edge_cells.get(n, []), axis=0) for n, s in enumerate(skew)]
         return {
-            "topology": self.topology, "method": self.method, "points": list(p.shape[:2]),
-            "seconds": self.seconds, "folded_cells": int(q.folded),
-            "max_skew_deg": float(np.nanmax(skew)),
-            "max_skew_deg_excluding_trailing_edge": float(np.nanmax(np.delete(skew, self._te_cells(), axis=0))),
+            "topology": self.topology, "method": self.method, "points": list(self.grid.points.shape[:2]),
+            "blocks": [list(b.index_shape) for b in multi.blocks],
+            "seconds": self.seconds, "folded_cells": int(sum(q.folded for q in qualities)),
+            "max_skew_deg": float(max(np.nanmax(s) for s in skew)),
+            "max_skew_deg_excluding_trailing_edge": float(max(np.nanmax(s) for s in skew_off_edges if s.size)),
             "max_normal_growth": float(growth.max()),
             "median_normal_growth": float(np.median(growth.max(axis=1))),
-            "wall_orthogonality_max_deviation_deg": float(angle[1:-1].max()),
+            "wall_orthogonality_max_deviation_deg": float(angle.max()),
             "first_cell_requested": self.first_cell,
-            "first_cell_min": float(height[1:-1].min()), "first_cell_max": float(height[1:-1].max()),
-            "farfield_requested": self.farfield, "farfield_min": float(far.min()), "farfield_max": float(far.max()),
+            "first_cell_min": float(height.min() / self.airfoil.chord),
+            "first_cell_max": float(height.max() / self.airfoil.chord),
+            "farfield_requested": self.farfield, "farfield_min": float(far.min() / self.airfoil.chord),
+            "farfield_max": float(far.max() / self.airfoil.chord),
             "notes": list(self.notes),
         }
 
-    def _te_cells(self) -> list[int]:
-        i0, i1 = self.wall
-        cells = {i0 - 1, i0, i1 - 1, i1}
-        return sorted(c for c in cells if 0 <= c < self.grid.points.shape[0] - 1)
+    def _edge_cells(self) -> dict[int, list[int]]:
+        """Cell columns (i) of each block at the ends of its wall ranges: the trailing edge of C and
+        O grids, the leading and trailing edges of H blocks (left out of one skew figure)."""
+        out: dict[int, list[int]] = {}
+        for n, face, (i0, i1) in self.walls or [(0, "jmin", self.wall)]:
+            if face[0] != "j":
+                continue
+            size = self.multiblock().blocks[n].index_shape[0] - 1
+            cells = {i0 - 1, i0, i1 - 1, i1}
+            out.setdefault(n, []).extend(sorted(c for c in cells if 0 <= c < size))
+        return out
+
+
+def _patch_points(multi: MultiBlockGrid, patch: BoundaryPatch) -> np.ndarray:
+    from .multiblock import face_points, face_range
+
+    b = multi.blocks[patch.block]
+    (a, z), = face_range(b, patch.face, patch.range, patch.label)
+    return face_points(b, patch.face)[a:z + 1]
 
 
 def _wake(te: np.ndarray, first: float, length: float, n: int) -> np.ndarray:
     """n points from the trailing edge downstream along +x (the free-stream direction)."""
     s = tanh_one_sided(n, first, length) * length
     return np.stack([te[0] + s, np.full(n, te[1])], axis=-1)
+
+
+def layer_exponent(first_cell: float, distance: float, layers: int) -> float:
+    """The s of eq. 3.3.1 (delta_i = L (1 - exp(s i/N)) / (1 - exp(s))) whose first layer is
+    ``first_cell`` high when the last one is ``distance`` away: s > 0 clusters toward the wall."""
+    ratio = first_cell / distance
+    if not 0 < ratio < 1 / layers:
+        raise InputError(f"a first layer of {first_cell:g} in {layers} layers to {distance:g} needs clustering "
+                         "toward the wall: the first layer must be thinner than the uniform one")
+    first = lambda s: np.expm1(s / layers) / np.expm1(s)  # noqa: E731 (falls from 1/N at s -> 0 to 0)
+    lo, hi = 1e-9, 1.0
+    while first(hi) > ratio:
+        hi *= 2
+    for _ in range(200):  # bisection: monotone and cheap, exact to rounding
+        mid = 0.5 * (lo + hi)
+        lo, hi = (mid, hi) if first(mid) > ratio else (lo, mid)
+    return 0.5 * (lo + hi)
+
+
+def _layers(curve: np.ndarray, nj: int, first_cell: float, farfield: float, closed: bool, progress,
+            name: str, notes: list[str]) -> StructuredGrid:
+    """Successive layers (lecture 3.3) over ``curve`` with the wall spacing and farfield of the
+    request: layer distances of eq. 3.3.1 with L = farfield, N = nj - 1 and s from the first cell.
+
+    The lecture's marching is explicit: once a layer is thicker than the curve's edges are long,
+    lines at the concave trailing-edge corners cross within a few layers (NACA 0012, 350 x 100,
+    first cell 1e-5, farfield 15 folded at layers 47-76 for every epsilon, damping, corner and
+    trailing-edge spacing tried). So the layers are marched while they are thinner than half the
+    shortest wall edge (the boundary layer, where the cells are what the lecture builds) and the
+    hyperbolic solver continues from the last layer through the same distances to the farfield."""
+    layers = nj - 1
+    s = layer_exponent(first_cell, farfield, layers)
+    delta = farfield * np.expm1(s * np.arange(layers + 1) / layers) / np.expm1(s)
+    shortest = float(np.min(np.linalg.norm(np.diff(curve, axis=0), axis=1)))
+    k = int(max(1, min(layers, np.count_nonzero(np.diff(delta) <= 0.5 * shortest))))
+    # The first k distances of eq. 3.3.1 are eq. 3.3.1 again, with L = delta_k and s k / N.
+    near = successive_layers(curve, float(delta[k]), k, s * k / layers, epsilon=0.25, damping=5, closed=closed,
+                             progress=progress, name=name).points
+    if k == layers:
+        return StructuredGrid(near, name=name, metadata={"layers": k})
+    last = near[:-1, -1] if closed else near[:, -1]
+    rest = delta[k + 1:] - delta[k]
+    if closed:
+        outer = hyperbolic(last, rest, periodic=True, progress=progress).points
+    else:
+        outer = hyperbolic(last, rest, ends=("constant-x", "constant-x"), progress=progress).points
+    notes.append(f"successive layers for the first {k} of {layers} layers (to {delta[k]:.3g} from the wall, "
+                 "while layers are thinner than half the shortest wall edge), hyperbolic marching beyond")
+    return StructuredGrid(np.concatenate([near, outer[:, 1:]], axis=1), name=name, metadata={"layers": k})
 
 
 def _le_spacing(n: int) -> float:
@@ -121,17 +217,24 @@ def airfoil_grid(airfoil: Airfoil, topology: str = "C", ni: int = 350, nj: int =
                  farfield: float = 15.0, method: str = "hyperbolic", wake_points: int | None = None,
                  le_spacing: float | None = None, te_spacing: float | None = None, dissipation: float = 0.4,
                  progress=None) -> AirfoilGrid:
-    """A body-fitted grid of ni x nj points around ``airfoil`` (a meshloom.structured.airfoil.Airfoil).
+    """A body-fitted grid around ``airfoil`` (a meshloom.structured.airfoil.Airfoil).
 
-    first_cell and farfield are in chords; le_spacing / te_spacing (chords) default to values that
-    suit ni. wake_points: points on each wake half of a C-grid (default ni // 7).
+    topology: "C" (wake cut; around a blunt trailing edge a base block fills the wake between the
+        two trailing-edge points), "O" (branch cut) or "H" (upper and lower blocks meeting on the
+        cuts ahead of the leading edge and behind the trailing edge; ni x nj points each, half of
+        ni on each surface; sharp trailing edges only). See airfoil_h.py.
+    method: "hyperbolic", "elliptic" (on the hyperbolic grid) or "layers" (successive layers,
+        lecture 3.3) for C and O; H-grids are algebraic (TFI with Hermite blending at the wall)
+        whatever the method.
+    ni x nj points (C and O): around the airfoil and the wake x wall to farfield. first_cell and
+    farfield are in chords; le_spacing / te_spacing (chords) default to values that suit ni.
+    wake_points: points on each wake half of a C-grid (default ni // 7).
     """
-    topology = topology.upper()
+    topology = str(topology).upper()
     if topology not in TOPOLOGIES:
-        raise InputError(f"topology must be one of {', '.join(TOPOLOGIES)}, got '{topology}' "
-                         "(H-grids around airfoils are not implemented yet)")
+        raise InputError(f"topology must be one of {', '.join(TOPOLOGIES)}, got '{topology}'")
     if method not in METHODS:
-        raise InputError(f"method '{method}' is not available for airfoil grids yet (available: {', '.join(METHODS)})")
+        raise InputError(f"method '{method}' is not available for airfoil grids (available: {', '.join(METHODS)})")
     if not (isinstance(ni, (int, np.integer)) and isinstance(nj, (int, np.integer)) and ni >= 21 and nj >= 5):
         raise InputError(f"ni must be >= 21 and nj >= 5, got {ni} x {nj}")
     chord = airfoil.chord
@@ -145,45 +248,75 @@ def airfoil_grid(airfoil: Airfoil, topology: str = "C", ni: int = 350, nj: int =
     notes: list[str] = list(airfoil.notes)
     start = time.perf_counter()
     distances = layer_distances(nj, first_cell * chord, farfield * chord)
+    blocks, walls = None, None
 
-    if topology == "C":
-        if not airfoil.sharp_te:
-            raise InputError("a C-grid around a blunt trailing edge needs a block behind the base, which is not "
-                             "implemented yet: use topology O (it closes around the base) or a sharp trailing edge")
+    def march(curve: np.ndarray, closed: bool, name: str) -> StructuredGrid:
+        if method == "layers":
+            return _layers(curve, nj, first_cell * chord, farfield * chord, closed, progress, name, notes)
+        if closed:
+            return hyperbolic(curve, distances, periodic=True, dissipation=dissipation, progress=progress, name=name)
+        return hyperbolic(curve, distances, ends=("constant-x", "constant-x"), dissipation=dissipation,
+                          progress=progress, name=name)
+
+    if topology == "H":
+        from .airfoil_h import h_grid
+
+        n_side = ni // 2
+        blocks, walls, h_notes = h_grid(airfoil, ni, nj, first_cell, farfield, le_spacing or 0.4 / n_side,
+                                        te_spacing or 0.8 / n_side, progress=progress)
+        notes += h_notes
+        if method != "hyperbolic":
+            notes.append(f"H-grids are algebraic (TFI with Hermite blending at the wall); method '{method}' "
+                         "does not apply to them")
+        grid = blocks.blocks[0]
+        wall, cuts = walls[0][2], []
+    elif topology == "C":
         n_wake = int(wake_points or max(ni // 7, 5))
         n_surf = ni - 2 * (n_wake - 1)
         if n_surf < 21:
             raise InputError(f"ni = {ni} leaves {n_surf} points on the airfoil after {n_wake} per wake half: "
                              "use a larger ni or fewer wake_points")
-        foil = redistribute(airfoil, n_surf, le_spacing or _le_spacing(n_surf), te_spacing or _te_spacing(n_surf))
+        te = te_spacing or _te_spacing(n_surf)
+        n_base = None if airfoil.sharp_te else _base_points(airfoil, te)
+        foil = redistribute(airfoil, n_surf, le_spacing or _le_spacing(n_surf), te, n_base)
         surface = foil.points[::-1]  # clockwise: lower TE -> LE -> upper TE
         te_ds = float(np.linalg.norm(surface[1] - surface[0]))
-        wake = _wake(surface[0], te_ds, farfield * chord, n_wake)
-        curve = np.vstack([wake[::-1][:-1], surface, wake[1:]])
-        grid = hyperbolic(curve, distances, ends=("constant-x", "constant-x"), dissipation=dissipation,
-                          progress=progress, name=f"{airfoil.name or 'airfoil'}-C")
+        x_out = float(max(surface[0, 0], surface[-1, 0])) + farfield * chord
+        lower_wake = _wake(surface[0], te_ds, x_out - surface[0, 0], n_wake)
+        upper_wake = _wake(surface[-1], te_ds, x_out - surface[-1, 0], n_wake)
+        curve = np.vstack([lower_wake[::-1][:-1], surface, upper_wake[1:]])
+        name = f"{airfoil.name or 'airfoil'}-C"
+        if method == "layers" and airfoil.sharp_te:
+            grid = _layers_over_wake_cut(curve, n_wake, nj, first_cell * chord, farfield * chord, progress, name,
+                                         notes)
+        else:
+            grid = march(curve, False, name)
         wall = (n_wake - 1, n_wake - 1 + n_surf - 1)
-        cuts = [((0, n_wake - 1), (ni - 1, ni - n_wake))]  # lower wake <-> upper wake, reversed
+        cuts = [((0, n_wake - 1), (ni - 1, ni - n_wake))] if airfoil.sharp_te else []
+        if not airfoil.sharp_te:
+            blocks = _with_base_block(grid, foil.base, lower_wake, upper_wake, wall)
+            walls = [(0, "jmin", wall), (1, "imin", (0, len(foil.base) - 1))]
     else:
         if airfoil.sharp_te:
             foil = redistribute(airfoil, ni, le_spacing or _le_spacing(ni), te_spacing or _te_spacing(ni))
             loop = foil.points[::-1][:-1]  # clockwise; a closed loop does not repeat its first point
             notes.append("an O-grid around a sharp trailing edge has a singular corner there; a C-grid fits better")
         else:
-            gap = float(np.linalg.norm(airfoil.points[0] - airfoil.points[-1]))
             te = te_spacing or _te_spacing(ni)
-            n_base = max(3, int(np.ceil(gap / te)) + 1)
+            n_base = _base_points(airfoil, te)
             n_surf = ni + 1 - n_base
             foil = redistribute(airfoil, n_surf, le_spacing or _le_spacing(n_surf), te, n_base)
             # Clockwise: lower TE -> LE -> upper TE, then down the base (its corners are on the surface).
             loop = np.vstack([foil.points[::-1], foil.base[::-1][1:-1]])
-        grid = hyperbolic(loop, distances, periodic=True, dissipation=dissipation, progress=progress,
-                          name=f"{airfoil.name or 'airfoil'}-O")
+        # Successive layers take the closed loop with its first point repeated (the seam line).
+        curve = np.vstack([loop, loop[:1]]) if method == "layers" else loop
+        grid = march(curve, True, f"{airfoil.name or 'airfoil'}-O")
         wall = (0, len(loop))
         cuts = [((0, 0), (len(loop), len(loop)))]  # the first and last i-lines
-    if method == "elliptic":
-        # Wall control holds 90-degree lines and the first cell; the cut is solved through.
-        wake_cut = cuts[0][0][1] + 1 if topology == "C" else 0
+    if method == "elliptic" and topology != "H":
+        # Wall control holds 90-degree lines and the first cell; the cut is solved through. Around a
+        # blunt TE the wake lines border the base block: they stay where they are (no cut).
+        wake_cut = cuts[0][0][1] + 1 if topology == "C" and cuts else 0
         solved = elliptic(grid, periodic_i=topology == "O", wake_points=wake_cut, first_cell=first_cell * chord,
                           progress=progress)
         if not solved.converged:
@@ -191,5 +324,59 @@ def airfoil_grid(airfoil: Airfoil, topology: str = "C", ni: int = 350, nj: int =
                          "iterations (not converged)")
         notes.append(f"elliptic: {solved.iterations} iterations, residual {solved.residual:.2e}")
         grid = StructuredGrid(solved.grid.points, name=grid.name)
+        if blocks is not None:
+            blocks = _with_base_block(grid, blocks.blocks[1].points[0], blocks.blocks[1].points[:, 0],
+                                      blocks.blocks[1].points[:, -1], wall)
     seconds = time.perf_counter() - start
-    return AirfoilGrid(grid, airfoil, topology, method, first_cell, farfield, wall, cuts, seconds, notes)
+    return AirfoilGrid(grid, airfoil, topology, method, first_cell, farfield, wall, cuts, seconds, notes,
+                       blocks, walls)
+
+
+def _base_points(airfoil: Airfoil, te_spacing: float) -> int:
+    """Points on a blunt trailing edge's base, corners included: about the TE spacing apart."""
+    gap = float(np.linalg.norm(airfoil.points[0] - airfoil.points[-1])) / airfoil.chord
+    return max(3, int(np.ceil(gap / te_spacing)) + 1)
+
+
+def _with_base_block(grid: StructuredGrid, base: np.ndarray, lower_wake: np.ndarray, upper_wake: np.ndarray,
+                     wall: tuple[int, int]) -> MultiBlockGrid:
+    """A blunt trailing edge's C-grid: the C block plus the base block between its two wake lines
+    (i from the base to the outflow, j from the lower wake line to the upper one), connected to the
+    C block along both wake lines point for point."""
+    ni, n_wake = grid.index_shape[0], len(lower_wake)
+    # The outflow edge takes the base's point distribution, so the block's lines run parallel.
+    frac = np.concatenate([[0.0], np.cumsum(np.linalg.norm(np.diff(base, axis=0), axis=1))])
+    frac /= frac[-1]
+    outlet = lower_wake[-1] + np.outer(frac, upper_wake[-1] - lower_wake[-1])
+    block = tfi(lower_wake, outlet, upper_wake[::-1], base[::-1], name="base").points
+    block[:, 0], block[:, -1] = lower_wake, upper_wake  # the interfaces bit for bit
+    base_grid = StructuredGrid(block, name="base")
+    connections = [Connection(0, "jmin", 1, "jmin", (-1,), "wake-lower", range_a=(0, n_wake - 1),
+                              range_b=(0, n_wake - 1)),
+                   Connection(0, "jmin", 1, "jmax", (1,), "wake-upper", range_a=(ni - n_wake, ni - 1),
+                              range_b=(0, n_wake - 1))]
+    patches = [BoundaryPatch(0, "jmin", "wall", "airfoil", range=wall),
+               BoundaryPatch(1, "imin", "wall", "airfoil"),
+               BoundaryPatch(0, "jmax", "farfield", "farfield"),
+               BoundaryPatch(0, "imin", "outflow", "outflow-lower"),
+               BoundaryPatch(0, "imax", "outflow", "outflow-upper"),
+               BoundaryPatch(1, "imax", "outflow", "outflow-base")]
+    multi = MultiBlockGrid([grid, base_grid], connections, patches)
+    multi.check(1e-12)
+    return multi
+
+
+def _layers_over_wake_cut(curve: np.ndarray, n_wake: int, nj: int, first: float, far: float, progress,
+                          name: str, notes: list[str]) -> StructuredGrid:
+    """Successive layers over a C curve whose two wake halves coincide (the wake cut). The lecture's
+    marching needs a curve that does not touch itself, so the halves are moved apart by a
+    hair (1e-9 of the farfield distance, far below any first cell), marched, and the j = 0 line is
+    put back on the cut: the wall line is exact and the cut coincides point for point."""
+    gap = 1e-9 * far
+    moved = curve.copy()
+    moved[:n_wake, 1] -= gap      # the lower wake and the trailing edge as the lower surface's end
+    moved[-n_wake:, 1] += gap
+    grid = _layers(moved, nj, first, far, False, progress, name, notes)
+    points = grid.points.copy()
+    points[:, 0] = curve
+    return StructuredGrid(points, name=name, metadata=grid.metadata)

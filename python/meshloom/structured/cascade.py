@@ -45,7 +45,7 @@ from .tfi import tfi
 
 __all__ = ["CascadeGrid", "cascade_grid", "cascade_angles", "place_blade", "TOPOLOGIES"]
 
-TOPOLOGIES = ("H",)
+TOPOLOGIES = ("H", "O")
 MAX_ANGLE = 89.0  # |angles| beyond this leave no room for a passage (degrees)
 _NACA_POINTS = 1001  # a NACA code is sampled finely: the grid redistributes it again
 
@@ -70,7 +70,7 @@ class CascadeGrid:
 
     @property
     def grid(self) -> StructuredGrid:
-        """The passage block (the H-grid's only block)."""
+        """The block at the walls: the H-grid's only block, the O-type grid's O block."""
         return self.multiblock.blocks[0]
 
     @property
@@ -91,8 +91,8 @@ class CascadeGrid:
         orthogonality and first-cell height at the blade surfaces against the request, and the
         largest gap between periodic point pairs (after the one-pitch translation)."""
         p = self.grid.points
-        q = grid_quality(self.grid)
-        skew = q.fields["max_angle_deviation_deg"]
+        qualities = [grid_quality(b) for b in self.multiblock.blocks]
+        skew = np.concatenate([q.fields["max_angle_deviation_deg"].ravel() for q in qualities])
         angles, heights, hermite = [], [], []
         for face, (i0, i1) in self.walls:
             wall, first = (p[:, 0], p[:, 1]) if face == "jmin" else (p[:, -1], p[:, -2])
@@ -112,7 +112,8 @@ class CascadeGrid:
             "topology": self.topology, "points": [list(b.index_shape) for b in self.multiblock.blocks],
             "seconds": self.seconds, "chord": self.chord, "pitch_chords": self.pitch / self.chord,
             "stagger_deg": self.stagger, "inlet_angle_deg": self.inlet_angle, "outlet_angle_deg": self.outlet_angle,
-            "folded_cells": int(q.folded), "min_cell_area": float(np.min(q.fields["jacobian"])),
+            "folded_cells": int(sum(q.folded for q in qualities)),
+            "min_cell_area": float(min(np.min(q.fields["jacobian"]) for q in qualities)),
             "max_skew_deg": float(np.nanmax(skew)), "median_skew_deg": float(np.nanmedian(skew)),
             "max_normal_growth": float(growth.max()), "median_normal_growth": float(np.median(growth.max(axis=1))),
             "wall_orthogonality_max_deviation_deg": float(angle.max()),
@@ -216,7 +217,7 @@ def cascade_grid(blade, pitch: float, *, chord: float = 1.0, stagger: float | No
                  ni: int = 161, nj: int = 49, first_cell: float = 1e-3, upstream: float = 1.0,
                  downstream: float = 1.5, blade_points: int | None = None, le_spacing: float | None = None,
                  te_spacing: float | None = None, orthogonal: bool = True, nose: float = 0.1,
-                 progress=None) -> CascadeGrid:
+                 o_thickness: float = 0.1, o_layers: int | None = None, progress=None) -> CascadeGrid:
     """A grid of ni x nj points through one passage of a linear cascade of ``blade`` sections.
 
     blade: an Airfoil, a NACA designation ("0012", "NACA 6412") or an airfoil coordinate file;
@@ -235,6 +236,10 @@ def cascade_grid(blade, pitch: float, *, chord: float = 1.0, stagger: float | No
     orthogonal: Hermite blending at the blade surfaces, except within ``nose`` chords (arc length)
         of the leading and trailing edges: grid lines leave the walls orthogonally with the exact
         first cell there; False gives linear TFI everywhere (first cell from the inlet clustering).
+    topology: "H" (one block, the blades' surfaces on its j = 0 and j = nj - 1 lines) or "O" (an
+        O block of ``o_layers`` points (default nj // 2) and ``o_thickness`` chords around the blade,
+        marched by the hyperbolic solver with the first cell at the wall, inside an H block of ni x nj
+        points built as the H-grid around the O block's outer line; see ``_o_type``).
     Raises InputError for impossible input (naming it) and MeshingError if the grid would fold.
     """
     topology = str(topology).upper()
@@ -274,13 +279,44 @@ def cascade_grid(blade, pitch: float, *, chord: float = 1.0, stagger: float | No
         raise InputError(f"pitch {pitch:g} chords is too small: neighbouring blades overlap (the blade's "
                          f"tangential thickness is {thick:.4g} chords at stagger {gamma:g} deg)")
 
+    if topology == "O":
+        return _o_type(placed, upper, lower, s, chord, gamma, beta1, beta2, n_rest, upstream, downstream, nj,
+                       first_cell, o_thickness, o_layers, nose, orthogonal, progress, notes, start, pitch)
+    points, i_le, i_te, i_nose, i_tail, orthogonal = _passage_block(
+        upper, lower, s, chord, gamma, beta1, beta2, n_rest, upstream, downstream, le_ds * chord, te_ds * chord,
+        nj, first_cell * chord, nose, orthogonal, progress, notes)
+    g = StructuredGrid(points, name="passage")
+    ni = len(points)
+
+    ends = ((0, i_le), (i_te, ni - 1))
+    connections = [Connection(0, "jmin", 0, "jmax", (1,), name, range_a=r, range_b=r, translation=(0.0, s))
+                   for name, r in zip(("periodic_upstream", "periodic_downstream"), ends)]
+    boundaries = [BoundaryPatch(0, "jmin", "wall", "blade", range=(i_le, i_te)),
+                  BoundaryPatch(0, "jmax", "wall", "blade", range=(i_le, i_te)),
+                  BoundaryPatch(0, "imin", "inflow", "inlet"), BoundaryPatch(0, "imax", "outflow", "outlet")]
+    boundaries += [BoundaryPatch(0, face, "periodic", f"periodic_{side}", range=r)
+                   for face, side in (("jmin", "lower"), ("jmax", "upper")) for r in ends]
+    multi = MultiBlockGrid([g], connections, boundaries)
+    multi.check(1e-12)
+    seconds = time.perf_counter() - start
+    walls = [("jmin", (i_le, i_te)), ("jmax", (i_le, i_te))]
+    return CascadeGrid(multi, placed, chord, s, gamma, beta1, beta2, topology, first_cell, walls,
+                       (i_nose, i_tail) if orthogonal else None, seconds, notes)
+
+
+def _passage_block(upper, lower, s, chord, gamma, beta1, beta2, n_rest, upstream, downstream, le_ds, te_ds, nj,
+                   wall_spacing, nose, orthogonal, progress, notes):
+    """The H block between ``upper`` (LE -> TE, the passage's lower wall) and ``lower`` + (0, s)
+    (its upper wall) with the inflow and outflow extensions; lengths in grid units except upstream,
+    downstream and nose (chords). Returns (points, i_le, i_te, i_nose, i_tail, orthogonal kept)."""
+    n_blade = len(upper)
     # Periodic lines: upstream from the LE along the inlet angle, downstream from the TE along the outlet angle.
     le, te = upper[0], upper[-1]
     n_up = max(5, int(round(n_rest * upstream / (upstream + downstream))))
     n_up = min(n_up, n_rest - 5)
     n_down = n_rest - n_up
-    up = _extension(le, beta1, -upstream * chord, le_ds * chord, n_up)[::-1]
-    down = _extension(te, beta2, downstream * chord, te_ds * chord, n_down)
+    up = _extension(le, beta1, -upstream * chord, le_ds, n_up)[::-1]
+    down = _extension(te, beta2, downstream * chord, te_ds, n_down)
     bottom = np.vstack([up[:-1], upper, down[1:]])
     top = np.vstack([up[:-1], lower, down[1:]]) + [0.0, s]  # blade 1's pressure side between the periodic parts
     i_le, i_te = n_up - 1, n_up - 1 + n_blade - 1
@@ -288,7 +324,7 @@ def cascade_grid(blade, pitch: float, *, chord: float = 1.0, stagger: float | No
     # Inlet and outlet: straight across one pitch, clustered toward the periodic lines / walls so
     # that the interior follows the wall clustering (the first cell relative to the passage width).
     width = s * math.cos(math.radians(gamma))
-    frac = min(first_cell * chord / width, 0.4 / (nj - 1))
+    frac = min(wall_spacing / width, 0.4 / (nj - 1))
     across = tanh_two_sided(nj, frac, frac)
     inlet = up[0] + np.outer(across, [0.0, s])
     outlet = down[-1] + np.outer(across, [0.0, s])
@@ -303,12 +339,12 @@ def cascade_grid(blade, pitch: float, *, chord: float = 1.0, stagger: float | No
     if i_tail <= i_nose + 1:
         raise InputError(f"{n_blade} blade_points leave no surface points between the nose and the tail "
                          f"({nose:g} chords from each edge): use more blade_points or a smaller nose")
-    bounds = (0, i_le, i_nose, i_tail, i_te, ni - 1)
+    bounds = (0, i_le, i_nose, i_tail, i_te, len(bottom) - 1)
     # Edge lines bulge to follow their bisectors; the nose and tail lines (no corner) stay straighter,
     # nearer the Hermite piece's own lines (a pull of 0.3 gave the least skew in trials).
     cuts = [inlet] + [_edge_line(bottom, top, i, across, 1.0 if i in (i_le, i_te) else 0.3)
                       for i in bounds[1:-1]] + [outlet]
-    walls = {"bottom": first_cell * chord, "top": first_cell * chord}
+    walls = {"bottom": wall_spacing, "top": wall_spacing}
 
     def build(hermite: bool) -> np.ndarray:
         parts = []
@@ -331,22 +367,60 @@ def cascade_grid(blade, pitch: float, *, chord: float = 1.0, stagger: float | No
         raise MeshingError(f"the H-grid folds: {count} cell(s) with non-positive area, the first at cell "
                            f"(i={i}, j={j}) near ({x:.4g}, {y:.4g}); try more points, a larger pitch or "
                            "angles nearer the stagger")
-    g = StructuredGrid(points, name="passage")
+    return points, i_le, i_te, i_nose, i_tail, orthogonal
 
+
+def _o_type(placed, upper, lower, s, chord, gamma, beta1, beta2, n_rest, upstream, downstream, nj, first_cell,
+            o_thickness, o_layers, nose, orthogonal, progress, notes, start, pitch) -> CascadeGrid:
+    """O-type passage grid: an O block around blade 0 (clockwise from its trailing edge, marched
+    by the hyperbolic solver from the first cell to ``o_thickness`` chords) and the H block of the
+    passage built around the O block's outer line instead of the blade, which has no corners: the
+    outer line's upper half is part of the H block's j = 0 line, its lower half + one pitch part of
+    the j = nj - 1 line, both point for point (the second a periodic connection, one pitch apart).
+    The H block's lines leave the outer line orthogonally with the O block's outer spacing."""
+    from .hyperbolic import hyperbolic, layer_distances
+
+    o_thickness = positive_number(o_thickness, "o_thickness")
+    n_o = integer_at_least(max(nj // 2, 9) if o_layers is None else o_layers, "o_layers", 5)
+    if first_cell * (n_o - 1) >= o_thickness:
+        raise InputError(f"first cell {first_cell:g} chords cannot grow over {n_o} O-block points to "
+                         f"o_thickness {o_thickness:g} chords: use a thicker O block or fewer o_layers")
+    n = len(upper)
+    loop = placed[::-1][:-1]  # clockwise from the TE: lower surface, LE at n - 1, upper surface
+    distances = layer_distances(n_o, first_cell * chord, o_thickness * chord)
+    o_block = hyperbolic(loop, distances, periodic=True, progress=progress, name="o-block").points
+    outer = o_block[:, -1]
+    closed = outer
+    if _segments_cross(closed, closed + [0.0, s]):
+        raise InputError(f"the O block ({o_thickness:g} chords thick) of one blade overlaps the next blade's at "
+                         f"pitch {s / chord:g} chords: use a thinner O block (o_thickness)")
+    o_upper, o_lower = outer[n - 1:2 * n - 1], outer[:n][::-1]  # front -> rear
+    ds = lambda a, b: float(np.linalg.norm(a - b))  # noqa: E731
+    spacing = distances[-1] - distances[-2]
+    points, i_le, i_te, i_nose, i_tail, orthogonal = _passage_block(
+        o_upper, o_lower, s, chord, gamma, beta1, beta2, n_rest, upstream, downstream,
+        ds(o_upper[1], o_upper[0]), ds(o_upper[-1], o_upper[-2]), nj, spacing, nose, orthogonal, progress, notes)
+    h = StructuredGrid(points, name="passage")
+    ni = len(points)
     ends = ((0, i_le), (i_te, ni - 1))
-    connections = [Connection(0, "jmin", 0, "jmax", (1,), name, range_a=r, range_b=r, translation=(0.0, s))
-                   for name, r in zip(("periodic_upstream", "periodic_downstream"), ends)]
-    boundaries = [BoundaryPatch(0, "jmin", "wall", "blade", range=(i_le, i_te)),
-                  BoundaryPatch(0, "jmax", "wall", "blade", range=(i_le, i_te)),
-                  BoundaryPatch(0, "imin", "inflow", "inlet"), BoundaryPatch(0, "imax", "outflow", "outlet")]
-    boundaries += [BoundaryPatch(0, face, "periodic", f"periodic_{side}", range=r)
+    connections = [Connection(0, "imin", 0, "imax", (1,), "branch-cut"),
+                   Connection(1, "jmin", 0, "jmax", (1,), "o-upper", range_a=(i_le, i_te), range_b=(n - 1, 2 * n - 2)),
+                   Connection(1, "jmax", 0, "jmax", (-1,), "o-lower", range_a=(i_le, i_te), range_b=(0, n - 1),
+                              translation=(0.0, -s))]
+    connections += [Connection(1, "jmin", 1, "jmax", (1,), name, range_a=r, range_b=r, translation=(0.0, s))
+                     for name, r in zip(("periodic_upstream", "periodic_downstream"), ends)]
+    boundaries = [BoundaryPatch(0, "jmin", "wall", "blade"),
+                  BoundaryPatch(1, "imin", "inflow", "inlet"), BoundaryPatch(1, "imax", "outflow", "outlet")]
+    boundaries += [BoundaryPatch(1, face, "periodic", f"periodic_{side}", range=r)
                    for face, side in (("jmin", "lower"), ("jmax", "upper")) for r in ends]
-    multi = MultiBlockGrid([g], connections, boundaries)
+    multi = MultiBlockGrid([StructuredGrid(o_block, name="o-block"), h], connections, boundaries)
     multi.check(1e-12)
-    seconds = time.perf_counter() - start
-    walls = [("jmin", (i_le, i_te)), ("jmax", (i_le, i_te))]
-    return CascadeGrid(multi, placed, chord, s, gamma, beta1, beta2, topology, first_cell, walls,
-                       (i_nose, i_tail) if orthogonal else None, seconds, notes)
+    count, where = _folds(o_block)
+    if count:
+        raise MeshingError(f"the O block around the blade folds at cell {where}: use a thinner O block")
+    notes.append("an O block around a sharp trailing edge has a singular corner there")
+    return CascadeGrid(multi, placed, chord, s, gamma, beta1, beta2, "O", first_cell, [("jmin", (0, 2 * n - 2))],
+                       None, time.perf_counter() - start, notes)
 
 
 def _bisector(t_in: np.ndarray, t_out: np.ndarray, left: bool) -> np.ndarray:

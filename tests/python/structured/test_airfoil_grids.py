@@ -107,8 +107,8 @@ def test_o_grid_closes_around_a_blunt_trailing_edge(cell_areas):
 
 
 def test_topologies_that_do_not_fit_are_explained():
-    with pytest.raises(meshloom.InputError, match="blunt trailing edge"):
-        airfoil_grid(naca("0012", sharp_te=False), "C")
+    with pytest.raises(meshloom.InputError, match="blunt one"):
+        airfoil_grid(naca("0012", sharp_te=False), "H")
     with pytest.raises(meshloom.InputError, match="topology"):
         airfoil_grid(naca("0012"), "X")
     note = airfoil_grid(naca("0012"), "O", ni=129, nj=40, first_cell=1e-4, farfield=8).notes
@@ -120,7 +120,7 @@ def test_topologies_that_do_not_fit_are_explained():
     (dict(farfield=0.3), "inside or at the body"),
     (dict(first_cell=-1), "positive"),
     (dict(ni=10), "ni must be"),
-    (dict(method="layers"), "not available"),
+    (dict(method="spectral"), "not available"),
 ])
 def test_bad_requests(kwargs, match):
     with pytest.raises(meshloom.InputError, match=match):

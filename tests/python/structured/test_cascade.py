@@ -160,7 +160,8 @@ def test_cgns_round_trip_keeps_periodic_connections_and_bcs(compressor, tmp_path
     (dict(pitch=1.0, stagger=0, ni=15), "ni must be at least 21"),
     (dict(pitch=1.0, stagger=0, nj=3), "nj must be at least 5"),
     (dict(pitch=1.0, stagger=0, ni=40, blade_points=35), "extensions"),
-    (dict(pitch=1.0, stagger=0, topology="O"), "topology"),
+    (dict(pitch=1.0, stagger=0, topology="X"), "topology"),
+    (dict(pitch=0.3, stagger=0, topology="O", o_thickness=0.2), "thinner O block"),
 ])
 def test_bad_input_is_explained(kw, message):
     with pytest.raises(meshloom.InputError, match=message):

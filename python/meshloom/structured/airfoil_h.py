@@ -1,0 +1,132 @@
+"""H-grid around an airfoil (lecture 3.1: two cuts, upper and lower blocks).
+
+In the chord frame (leading edge at the origin, trailing edge at (chord, 0)) the upper block's
+j = 0 line runs along the chord line from the inflow boundary x = -farfield to the leading edge
+(the upstream cut), over the upper surface to the trailing edge and along the chord line to the
+outflow boundary x = chord + farfield (the wake cut); its j = nj - 1 line is y = farfield. The
+lower block is its mirror image below the chord line, j = 0 on y = -farfield and j = nj - 1 on
+the cuts and the lower surface; both blocks run in +x along i, so the cuts are the same points in
+both, i for i. The grid is then turned back into the airfoil's own frame.
+
+Each block is transfinite interpolation in pieces cut by i-lines at the leading and trailing
+edges (and a little behind and ahead of them), as the cascade H-grid is built: the edge lines
+leave the edges along the bisector of the corner there, and the surface piece between them has
+Hermite blending, so grid lines leave the wall orthogonally with the requested first cell. An
+H-grid's cells at the leading edge are skewed by about half the corner angle there (90 degrees
+between the cut and the surface): the price of the topology.
+"""
+from __future__ import annotations
+
+import numpy as np
+
+from .._core import InputError, MeshingError
+from .airfoil import Airfoil, redistribute
+from .cascade import _edge_line, _extension, _folds, _nose_points, place_blade
+from .grid import StructuredGrid
+from .multiblock import BoundaryPatch, Connection, MultiBlockGrid
+from .stretching import tanh_one_sided
+from .tfi import tfi
+
+__all__ = ["h_grid"]
+
+
+def _half(surface: np.ndarray, up: np.ndarray, down: np.ndarray, far: float, nj: int, first: float,
+          nose: float, strip: float, orthogonal: bool, progress) -> tuple[np.ndarray, bool]:
+    """The block above the chord line over ``surface`` (LE -> TE, y >= 0), i along +x; returns the
+    points and whether Hermite blending was kept."""
+    bottom = np.vstack([up[:-1], surface, down[1:]])
+    top = np.stack([bottom[:, 0], np.full(len(bottom), far)], axis=-1)
+    across = tanh_one_sided(nj, first, far)
+    inlet = np.stack([np.full(nj, bottom[0, 0]), across * far], axis=-1)
+    outlet = np.stack([np.full(nj, bottom[-1, 0]), across * far], axis=-1)
+    i_le, i_te = len(up) - 1, len(up) - 1 + len(surface) - 1
+    i_nose = i_le + _nose_points(surface, surface, nose)
+    i_tail = i_te - _nose_points(surface[::-1], surface[::-1], nose)
+    if i_tail <= i_nose + 1:
+        raise InputError("too few surface points between the nose and the tail of the H-grid: use a larger ni")
+    bounds = (0, i_le, i_nose, i_tail, i_te, len(bottom) - 1)
+    # Edge lines follow the corner bisector only near the wall: a short pull (in units of the far
+    # distance) keeps them from bulging chords upstream over a farfield of many chords.
+    pull = {i_le: 0.05, i_te: 0.05, i_nose: 0.02, i_tail: 0.02}
+    cuts = [inlet] + [_edge_line(bottom, top, i, across, pull[i]) for i in bounds[1:-1]] + [outlet]
+
+    parts = []
+    for k in range(len(bounds) - 1):
+        rows = slice(bounds[k], bounds[k + 1] + 1)
+        piece = tfi(bottom[rows], cuts[k + 1], top[rows][::-1], cuts[k][::-1], progress=progress)
+        parts.append(piece.points if k == len(bounds) - 2 else piece.points[:-1])
+    points = np.concatenate(parts)
+    if not orthogonal:
+        return points, False
+    # Hermite blending over the whole height pushes lines along the wall normals by up to ~15 % of
+    # the far distance, and the tilted normals near the edges cross the edge lines. So it is applied
+    # in a strip near the wall (to the j-line about ``strip`` chords out) between the nose and tail
+    # lines, inside the linear grid: its other three sides are lines of that grid.
+    jk = int(min(nj - 2, max(2, np.searchsorted(across * far, strip))))
+    for a, b in ((i_le, i_te), (i_nose, i_tail)):  # the whole surface if it does not fold
+        inner = tfi(points[a:b + 1, 0], points[b, :jk + 1], points[a:b + 1, jk][::-1], points[a, :jk + 1][::-1],
+                    orthogonal={"bottom": first}, progress=progress).points
+        if not _folds(inner)[0]:
+            points[a:b + 1, :jk + 1] = inner
+            return points, True
+    return points, False
+
+
+def h_grid(airfoil: Airfoil, ni: int, nj: int, first_cell: float, farfield: float, le_spacing: float,
+           te_spacing: float, nose: float = 0.05, progress=None):
+    """Upper and lower H blocks of ni x nj points each around a sharp-trailing-edge ``airfoil``
+    (lengths in chords; ni // 2 points on each surface). Returns (MultiBlockGrid, walls, notes):
+    walls lists (block, face, (i0, i1)) of the surface, notes what was given up."""
+    if not airfoil.sharp_te:
+        raise InputError("an H-grid continues the wake cut from a sharp trailing edge; this airfoil has a blunt one "
+                         "(use topology C, which adds a base block, or O, which closes around the base)")
+    chord = airfoil.chord
+    n_blade = ni // 2
+    n_rest = ni - n_blade + 2  # the LE and TE belong to both the surface and a cut
+    if n_rest < 10:
+        raise InputError(f"ni = {ni} is too small for an H-grid: use ni >= {n_blade + 8}")
+    foil = redistribute(airfoil, 2 * n_blade - 1, le_spacing, te_spacing)
+    le0, te0 = foil.leading_edge.copy(), foil.trailing_edge.copy()
+    placed = place_blade(foil.points, le0, te0, chord, 0.0)
+    upper, lower = placed[:n_blade][::-1].copy(), placed[n_blade - 1:].copy()  # both LE -> TE
+    le, te = np.array([0.0, 0.0]), np.array([chord, 0.0])
+    upper[0] = lower[0] = le  # the cuts meet the surfaces bit for bit
+    upper[-1] = lower[-1] = te
+    far = farfield * chord
+    n_up = max(5, min(n_rest - 5, n_rest // 2))
+    up = _extension(le, 0.0, -far, le_spacing * chord, n_up)[::-1]
+    down = _extension(te, 0.0, far, te_spacing * chord, n_rest - n_up)
+    up[:, 1] = down[:, 1] = 0.0
+    notes = []
+    strip = 0.3 * chord
+    top, kept_top = _half(upper, up, down, far, nj, first_cell * chord, nose, strip, True, progress)
+    mirrored, kept_bottom = _half(lower * [1.0, -1.0], up, down, far, nj, first_cell * chord, nose, strip, True,
+                                  progress)
+    bottom = (mirrored * [1.0, -1.0])[:, ::-1]  # back below the chord line, j from y = -farfield up
+    if not (kept_top and kept_bottom):
+        notes.append("Hermite (orthogonal) blending folded an H block; it is linear TFI at the wall")
+    # Back to the airfoil's frame: rotate about the leading edge by the chord line's angle.
+    d = te0 - le0
+    c, s = d / np.linalg.norm(d)
+    rotate = np.array([[c, -s], [s, c]])
+    blocks = [StructuredGrid(le0 + top @ rotate.T, name="upper"), StructuredGrid(le0 + bottom @ rotate.T, name="lower")]
+    for b in blocks:
+        count, where = _folds(b.points)
+        if count:
+            x, y = b.points[where]
+            raise MeshingError(f"the H-grid's {b.name} block folds: {count} cell(s) with non-positive area, the first "
+                               f"at cell (i={where[0]}, j={where[1]}) near ({x:.4g}, {y:.4g}); try more points")
+    i_le, i_te = n_up - 1, n_up - 1 + n_blade - 1
+    total = blocks[0].index_shape[0]
+    connections = [Connection(0, "jmin", 1, "jmax", (1,), "cut-upstream", range_a=(0, i_le), range_b=(0, i_le)),
+                   Connection(0, "jmin", 1, "jmax", (1,), "cut-wake", range_a=(i_te, total - 1),
+                              range_b=(i_te, total - 1))]
+    patches = [BoundaryPatch(0, "jmin", "wall", "airfoil", range=(i_le, i_te)),
+               BoundaryPatch(1, "jmax", "wall", "airfoil", range=(i_le, i_te)),
+               BoundaryPatch(0, "jmax", "farfield", "farfield"), BoundaryPatch(1, "jmin", "farfield", "farfield"),
+               BoundaryPatch(0, "imin", "farfield", "farfield"), BoundaryPatch(1, "imin", "farfield", "farfield"),
+               BoundaryPatch(0, "imax", "outflow", "outflow"), BoundaryPatch(1, "imax", "outflow", "outflow")]
+    multi = MultiBlockGrid(blocks, connections, patches)
+    multi.check(1e-12)
+    walls = [(0, "jmin", (i_le, i_te)), (1, "jmax", (i_le, i_te))]
+    return multi, walls, notes

@@ -1,0 +1,164 @@
+"""Airfoil grids beyond the single-block C and O: successive layers, the H-grid (two blocks, two
+cuts) and the C-grid around a blunt trailing edge (C block + base block)."""
+import shutil
+import subprocess
+
+import numpy as np
+import pytest
+from test_airfoil_grids import corner_cross_products
+
+import meshloom
+from meshloom.structured import naca
+from meshloom.structured.airfoil_grids import airfoil_grid, layer_exponent
+
+
+def cgnscheck(path):
+    """cgnscheck's verdict on a file (as in tests/python/io/test_cgns.py): no errors, no warnings."""
+    exe = shutil.which("cgnscheck")
+    if exe is None:
+        pytest.skip("cgnscheck (Debian package cgns-convert) is missing")
+    run = subprocess.run([exe, str(path)], capture_output=True, text=True, timeout=60)
+    assert run.returncode == 0, run.stdout + run.stderr
+    assert "ERROR" not in run.stdout.upper() and "WARNING" not in run.stdout.upper(), run.stdout
+    return run.stdout
+
+
+def wall_angles_and_heights(wall, first):
+    """Deviation of the first grid lines from the wall normal [deg] and their wall distance."""
+    tangent = np.gradient(wall, axis=0)
+    off = first - wall
+    cross = tangent[:, 0] * off[:, 1] - tangent[:, 1] * off[:, 0]
+    angle = np.degrees(np.arctan2(np.abs(np.einsum("ij,ij->i", tangent, off)), np.abs(cross)))
+    return angle[1:-1], (np.abs(cross) / np.linalg.norm(tangent, axis=1))[1:-1]
+
+
+def test_layer_exponent_gives_the_first_layer_of_eq_3_3_1():
+    for first, far, n in [(1e-5, 15.0, 99), (1e-3, 1.0, 20), (0.04, 1.0, 20)]:
+        s = layer_exponent(first, far, n)
+        assert s > 0
+        assert far * np.expm1(s / n) / np.expm1(s) == pytest.approx(first, rel=1e-9)
+    with pytest.raises(meshloom.InputError, match="thinner than the uniform"):
+        layer_exponent(0.1, 1.0, 20)
+
+
+@pytest.fixture(scope="module")
+def layers_c_0012():
+    return airfoil_grid(naca("0012"), "C", ni=350, nj=100, first_cell=1e-5, farfield=15.0, method="layers")
+
+
+def test_layers_c_grid_naca0012_350x100_does_not_fold(layers_c_0012):
+    g = layers_c_0012.grid.points
+    assert g.shape == (350, 100, 2)
+    assert corner_cross_products(g).min() > 0
+    r = layers_c_0012.report()
+    assert r["folded_cells"] == 0 and r["method"] == "layers"
+    assert abs(r["first_cell_min"] / 1e-5 - 1) < 0.01 and abs(r["first_cell_max"] / 1e-5 - 1) < 0.01
+    assert r["wall_orthogonality_max_deviation_deg"] < 1.0
+    assert r["farfield_min"] > 0.95 * 15
+    assert any("successive layers for the first" in n for n in r["notes"])
+
+
+def test_layers_c_grid_keeps_the_wake_cut_and_the_lecture_distances(layers_c_0012):
+    g = layers_c_0012.grid.points
+    (a0, a1), (b0, b1) = layers_c_0012.cuts[0]
+    assert np.array_equal(g[a0:a1 + 1, 0], g[b1:b0 + 1, 0][::-1])
+    # Near the wall the layers are eq. 3.3.1's: distances from the wall at mid-chord follow
+    # delta_j = L (1 - exp(s j / N)) / (1 - exp(s)).
+    s = layer_exponent(1e-5, 15.0, 99)
+    delta = 15.0 * np.expm1(s * np.arange(10) / 99) / np.expm1(s)
+    i0, i1 = layers_c_0012.wall
+    mid = (i0 + i1) // 2
+    dist = np.linalg.norm(g[mid, :10] - g[mid, 0], axis=-1)
+    assert np.allclose(dist, delta, rtol=0.02, atol=1e-12)
+
+
+@pytest.mark.parametrize("sharp", [True, False])
+def test_layers_o_grid(sharp):
+    r = airfoil_grid(naca("0012", sharp_te=sharp), "O", ni=201, nj=50, first_cell=1e-4, farfield=10,
+                     method="layers")
+    g = r.grid.points
+    assert np.array_equal(g[0], g[-1])  # the branch cut
+    assert corner_cross_products(g).min() > 0
+    assert r.report()["folded_cells"] == 0
+
+
+@pytest.fixture(scope="module")
+def h_0012():
+    return airfoil_grid(naca("2412"), "H", ni=201, nj=61, first_cell=1e-4, farfield=12)
+
+
+def test_h_grid_blocks_do_not_fold_and_share_the_cuts(h_0012):
+    multi = h_0012.multiblock()
+    upper, lower = (b.points for b in multi.blocks)
+    assert upper.shape == lower.shape == (201, 61, 2)
+    for p in (upper, lower):
+        assert corner_cross_products(p).min() > 0
+    assert h_0012.report()["folded_cells"] == 0
+    # The cuts: the upper block's j = 0 line and the lower block's j = nj - 1 line are the same
+    # points ahead of the leading edge and behind the trailing edge; the surfaces differ between.
+    (_, _, (i_le, i_te)), _ = h_0012.walls
+    assert np.array_equal(upper[:i_le + 1, 0], lower[:i_le + 1, -1])
+    assert np.array_equal(upper[i_te:, 0], lower[i_te:, -1])
+    assert np.all(upper[i_le + 1:i_te, 0, 1] > lower[i_le + 1:i_te, -1, 1])
+    assert [c.name for c in multi.connections] == ["cut-upstream", "cut-wake"]
+    multi.check(1e-15)
+
+
+def test_h_grid_wall_spacing_and_orthogonality_over_the_chord(h_0012):
+    foil = naca("2412")
+    for n, face, (i0, i1) in h_0012.walls:
+        p = h_0012.multiblock().blocks[n].points
+        wall, first = (p[i0:i1 + 1, 0], p[i0:i1 + 1, 1]) if face == "jmin" else (p[i0:i1 + 1, -1], p[i0:i1 + 1, -2])
+        angle, height = wall_angles_and_heights(wall, first)
+        x = wall[1:-1, 0]
+        mid = (x > 0.15) & (x < 0.9)  # the Hermite part, away from the nose and tail pieces
+        assert angle[mid].max() < 0.5
+        assert np.allclose(height[mid], 1e-4 * foil.chord, rtol=0.01)
+    r = h_0012.report()
+    assert r["farfield_min"] > 0.95 * 12
+
+
+def test_h_grid_round_trips_through_cgns(tmp_path, h_0012):
+    from meshloom.io import read_cgns, write_cgns
+
+    write_cgns(tmp_path / "h.cgns", h_0012.multiblock())
+    back = read_cgns(tmp_path / "h.cgns")
+    assert [b.points.shape for b in back.blocks] == [(201, 61, 2)] * 2
+    assert sorted(c.name for c in back.connections) == ["cut-upstream", "cut-wake"]
+    assert {p.kind for p in back.boundaries} == {"wall", "farfield", "outflow"}
+    back.check(1e-6)
+    cgnscheck(tmp_path / "h.cgns")
+
+
+@pytest.mark.parametrize("method", ["hyperbolic", "elliptic", "layers"])
+def test_blunt_c_grid_has_a_base_block(method):
+    foil = naca("0012", sharp_te=False)
+    r = airfoil_grid(foil, "C", ni=201, nj=50, first_cell=1e-4, farfield=10, method=method)
+    multi = r.multiblock()
+    c, base = (b.points for b in multi.blocks)
+    n_wake = base.shape[0]
+    for p in (c, base):
+        assert corner_cross_products(p).min() > 0
+    # The base block fills the wake between the two trailing-edge points: its imin line is the
+    # base, its jmin / jmax lines are the C block's lower and upper wake lines point for point.
+    assert np.array_equal(base[0, 0], foil.points[-1]) and np.array_equal(base[0, -1], foil.points[0])
+    assert np.array_equal(base[:, 0], c[:n_wake, 0][::-1])
+    assert np.array_equal(base[:, -1], c[-n_wake:, 0])
+    assert base[0, -1, 1] - base[0, 0, 1] == pytest.approx(foil.te_gap, rel=1e-9)
+    multi.check(1e-15)
+    rep = r.report()
+    assert rep["folded_cells"] == 0 and abs(rep["first_cell_min"] / 1e-4 - 1) < 0.02
+
+
+def test_blunt_c_grid_round_trips_through_cgns(tmp_path):
+    from meshloom.io import read_cgns, write_cgns, write_su2
+
+    r = airfoil_grid(naca("0012", sharp_te=False), "C", ni=161, nj=40, first_cell=1e-4, farfield=10)
+    write_cgns(tmp_path / "c.cgns", r.multiblock())
+    back = read_cgns(tmp_path / "c.cgns")
+    assert sorted(c.name for c in back.connections) == ["wake-lower", "wake-upper"]
+    assert sum(p.kind == "wall" for p in back.boundaries) == 2  # the surface and the base
+    back.check(1e-6)
+    cgnscheck(tmp_path / "c.cgns")
+    write_su2(tmp_path / "c.su2", r.multiblock())
+    assert (tmp_path / "c.su2").read_text().count("MARKER_TAG= airfoil") == 1  # one marker, surface and base

@@ -1,0 +1,78 @@
+"""O-type cascade passage grids: an O block around the blade inside an H block of the passage."""
+import shutil
+import subprocess
+
+import numpy as np
+import pytest
+from test_airfoil_grids import corner_cross_products
+
+from meshloom.structured.cascade import cascade_grid
+
+
+@pytest.fixture(scope="module")
+def o_row():
+    return cascade_grid("6412", 0.8, inlet_angle=45, outlet_angle=15, topology="O", ni=161, nj=49,
+                        first_cell=1e-3, o_thickness=0.1)
+
+
+def test_blocks_do_not_fold(o_row):
+    o, h = (b.points for b in o_row.multiblock.blocks)
+    assert o.shape == (159, 24, 2) and h.shape == (161, 49, 2)
+    for p in (o, h):
+        assert corner_cross_products(p).min() > 0
+    assert o_row.report()["folded_cells"] == 0
+
+
+def test_o_block_meets_the_wall_orthogonally_with_the_first_cell(o_row):
+    o = o_row.multiblock.blocks[0].points
+    assert np.array_equal(o[0], o[-1])  # the O block's branch cut
+    wall, first = o[:, 0], o[:, 1]
+    tangent = np.gradient(wall, axis=0)
+    off = first - wall
+    cross = tangent[:, 0] * off[:, 1] - tangent[:, 1] * off[:, 0]
+    angle = np.degrees(np.arctan2(np.abs(np.einsum("ij,ij->i", tangent, off)), np.abs(cross)))
+    height = np.abs(cross) / np.linalg.norm(tangent, axis=1)
+    inner = slice(5, -5)  # away from the sharp trailing edge (a singular corner of an O block)
+    assert angle[inner].max() < 3.0
+    assert np.allclose(height[inner], 1e-3, rtol=0.01)
+    # The blade is the O block's wall line.
+    assert np.allclose(np.sort(wall[:-1, 0]), np.sort(o_row.blade[:-1, 0]))
+
+
+def test_o_block_outer_line_is_shared_with_the_passage_block(o_row):
+    o, h = (b.points for b in o_row.multiblock.blocks)
+    n = (o.shape[0] + 1) // 2
+    by_name = {c.name: c for c in o_row.multiblock.connections}
+    a0, a1 = by_name["o-upper"].range_a
+    # The passage's j = 0 line holds the upper half of the O block's outer line, point for point;
+    # its j = nj - 1 line the lower half of the next blade's (one pitch up).
+    assert np.array_equal(h[a0:a1 + 1, 0], o[n - 1:, -1])
+    assert np.allclose(h[a0:a1 + 1, -1] - [0.0, o_row.pitch], o[:n, -1][::-1], rtol=0, atol=1e-12)
+    for c in o_row.multiblock.connections:
+        assert o_row.multiblock.mismatch(c) <= 1e-12
+
+
+def test_periodic_lines_are_one_pitch_apart(o_row):
+    h = o_row.multiblock.blocks[1].points
+    for name in ("periodic_upstream", "periodic_downstream"):
+        c = next(c for c in o_row.multiblock.connections if c.name == name)
+        a, b = c.range_a
+        assert np.allclose(h[a:b + 1, -1] - h[a:b + 1, 0], [0.0, o_row.pitch], rtol=0, atol=1e-12)
+    assert o_row.report()["periodic_max_mismatch"] <= 1e-12
+
+
+def test_cgns_round_trip_keeps_blocks_connections_and_boundaries(tmp_path, o_row):
+    from meshloom.io import read_cgns, write_cgns
+
+    path = tmp_path / "o.cgns"
+    write_cgns(path, o_row.multiblock)
+    back = read_cgns(path)
+    assert [b.points.shape for b in back.blocks] == [(159, 24, 2), (161, 49, 2)]
+    assert sorted(c.name for c in back.connections) == sorted(c.name for c in o_row.multiblock.connections)
+    assert {p.kind for p in back.boundaries} == {"wall", "inflow", "outflow", "periodic"}
+    back.check(1e-6)
+    exe = shutil.which("cgnscheck")
+    if exe is None:
+        pytest.skip("cgnscheck (Debian package cgns-convert) is missing")
+    run = subprocess.run([exe, str(path)], capture_output=True, text=True, timeout=60)
+    assert run.returncode == 0 and "ERROR" not in run.stdout.upper() and "WARNING" not in run.stdout.upper(), run.stdout
