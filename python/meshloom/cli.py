@@ -330,7 +330,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--plot", help="also write a PNG of the grid and its quality (and a near-wall zoom)")
     p.set_defaults(func=cmd_airfoil)
 
-    p = sub.add_parser("cascade", help="H- or O-type grid through a blade-cascade passage",
+    p = sub.add_parser("cascade", help="H-, O- or C-type grid through a blade-cascade passage",
                        description="Grid through one passage of a linear cascade: periodic boundaries one pitch "
                                    "apart (matched point for point), the suction side of one blade and the "
                                    "pressure side of the next as walls, inflow and outflow extensions. x is axial, "
@@ -359,10 +359,12 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--nj", type=int, default=49, help="points across the passage, blade to blade [49]")
     p.add_argument("--blade-points", type=int, help="of the ni points, those on each blade surface [ni / 2]")
     p.add_argument("--first-cell", type=float, default=1e-3, help="first-cell height at the blade walls, chords [1e-3]")
-    p.add_argument("--topology", default="H", choices=["H", "O"],
+    p.add_argument("--topology", default="H", choices=["H", "O", "C"],
                    help="H: one block between the blades (default); O: an O block around the blade (lines leave "
-                        "the wall orthogonally) inside an H block of the passage")
-    p.add_argument("--o-thickness", type=float, default=0.1, help="O topology: thickness of the O block, chords [0.1]")
+                        "the wall orthogonally) inside an H block of the passage; C: a C block around the blade "
+                        "and its wake to the outlet inside an H block")
+    p.add_argument("--o-thickness", type=float, default=0.1,
+                   help="O and C topologies: thickness of the block around the blade, chords [0.1]")
     p.add_argument("--linear", action="store_true",
                    help="linear TFI only (no Hermite blending: walls not orthogonal, first cell approximate)")
     p.add_argument("-o", "--output", required=True, help="grid file to write")

@@ -265,13 +265,14 @@ def test_airfoil_command_new_topologies_and_layers_write_cgns(tmp_path, capsys, 
     assert {"wall", "farfield"} <= {p.kind for p in grid.boundaries}
 
 
-def test_cascade_command_o_topology(tmp_path, capsys):
+@pytest.mark.parametrize("topology", ["O", "C"])
+def test_cascade_command_o_and_c_topologies(tmp_path, capsys, topology):
     out = tmp_path / "row.cgns"
     assert main(["cascade", "--naca", "6412", "--pitch", "0.8", "--inlet-angle", "45", "--outlet-angle", "15",
-                 "--topology", "O", "--ni", "121", "--nj", "33", "--first-cell", "2e-3", "-o", str(out),
+                 "--topology", topology, "--ni", "121", "--nj", "33", "--first-cell", "2e-3", "-o", str(out),
                  "--format", "cgns", "--plot", str(tmp_path / "row.png")]) == 0
     report = json.loads((tmp_path / "row-report.json").read_text())
-    assert report["folded_cells"] == 0 and report["topology"] == "O" and len(report["points"]) == 2
+    assert report["folded_cells"] == 0 and report["topology"] == topology and len(report["points"]) == 2
     grid = io.read_cgns(out)
     assert len(grid.blocks) == 2 and {p.kind for p in grid.boundaries} == {"wall", "inflow", "outflow", "periodic"}
     assert (tmp_path / "row.png").read_bytes()[:8] == PNG

@@ -88,14 +88,15 @@ class AirfoilGrid:
         orthogonality and first-cell height achieved against requested, farfield distance."""
         multi = self.multiblock()
         qualities = [grid_quality(b) for b in multi.blocks]
-        angles, heights = [], []
-        for _, wall, first in self.wall_lines():
+        angles, heights, base = [], [], []
+        for (_, face, _), (_, wall, first) in zip(self.walls or [(0, "jmin", self.wall)], self.wall_lines()):
             tangent = np.gradient(wall, axis=0)
             off = first - wall
             cross = tangent[:, 0] * off[:, 1] - tangent[:, 1] * off[:, 0]
             angle = np.degrees(np.arctan2(np.abs(np.einsum("ij,ij->i", tangent, off)), np.abs(cross)))
             angles.append(angle[1:-1])  # the edges are corners
-            heights.append((np.abs(cross) / np.linalg.norm(tangent, axis=1))[1:-1])
+            # A blunt C-grid's base (an i-face of the base block) has the wake's first spacing.
+            (heights if face[0] == "j" else base).append((np.abs(cross) / np.linalg.norm(tangent, axis=1))[1:-1])
         angle, height = np.concatenate(angles), np.concatenate(heights)
         growths = []
         for n, b in enumerate(multi.blocks):
@@ -125,6 +126,7 @@ class AirfoilGrid:
             "first_cell_max": float(height.max() / self.airfoil.chord),
             "farfield_requested": self.farfield, "farfield_min": float(far.min() / self.airfoil.chord),
             "farfield_max": float(far.max() / self.airfoil.chord),
+            "base_first_cell": float(np.concatenate(base).min() / self.airfoil.chord) if base else None,
             "notes": list(self.notes),
         }
 
@@ -182,14 +184,16 @@ def _layers(curve: np.ndarray, nj: int, first_cell: float, farfield: float, clos
     first cell 1e-5, farfield 15 folded at layers 47-76 for every epsilon, damping, corner and
     trailing-edge spacing tried). So the layers are marched while they are thinner than half the
     shortest wall edge (the boundary layer, where the cells are what the lecture builds) and the
-    hyperbolic solver continues from the last layer through the same distances to the farfield."""
+    hyperbolic solver continues from the last layer through the same distances to the farfield.
+    epsilon = 1 (cell areas from the current base curve) keeps the layer heights those of eq. 3.3.1
+    around the leading edge, so the distances continue without a jump where the solvers meet."""
     layers = nj - 1
     s = layer_exponent(first_cell, farfield, layers)
     delta = farfield * np.expm1(s * np.arange(layers + 1) / layers) / np.expm1(s)
     shortest = float(np.min(np.linalg.norm(np.diff(curve, axis=0), axis=1)))
     k = int(max(1, min(layers, np.count_nonzero(np.diff(delta) <= 0.5 * shortest))))
     # The first k distances of eq. 3.3.1 are eq. 3.3.1 again, with L = delta_k and s k / N.
-    near = successive_layers(curve, float(delta[k]), k, s * k / layers, epsilon=0.25, damping=5, closed=closed,
+    near = successive_layers(curve, float(delta[k]), k, s * k / layers, epsilon=1.0, damping=5, closed=closed,
                              progress=progress, name=name).points
     if k == layers:
         return StructuredGrid(near, name=name, metadata={"layers": k})

@@ -45,7 +45,7 @@ from .tfi import tfi
 
 __all__ = ["CascadeGrid", "cascade_grid", "cascade_angles", "place_blade", "TOPOLOGIES"]
 
-TOPOLOGIES = ("H", "O")
+TOPOLOGIES = ("H", "O", "C")
 MAX_ANGLE = 89.0  # |angles| beyond this leave no room for a passage (degrees)
 _NACA_POINTS = 1001  # a NACA code is sampled finely: the grid redistributes it again
 
@@ -279,6 +279,9 @@ def cascade_grid(blade, pitch: float, *, chord: float = 1.0, stagger: float | No
         raise InputError(f"pitch {pitch:g} chords is too small: neighbouring blades overlap (the blade's "
                          f"tangential thickness is {thick:.4g} chords at stagger {gamma:g} deg)")
 
+    if topology == "C":
+        return _c_type(placed, s, chord, gamma, beta1, beta2, n_blade, n_rest, upstream, downstream, nj, first_cell,
+                       o_thickness, o_layers, le_ds * chord, te_ds * chord, nose, orthogonal, progress, notes, start)
     if topology == "O":
         return _o_type(placed, upper, lower, s, chord, gamma, beta1, beta2, n_rest, upstream, downstream, nj,
                        first_cell, o_thickness, o_layers, nose, orthogonal, progress, notes, start, pitch)
@@ -305,18 +308,20 @@ def cascade_grid(blade, pitch: float, *, chord: float = 1.0, stagger: float | No
 
 
 def _passage_block(upper, lower, s, chord, gamma, beta1, beta2, n_rest, upstream, downstream, le_ds, te_ds, nj,
-                   wall_spacing, nose, orthogonal, progress, notes):
+                   wall_spacing, nose, orthogonal, progress, notes, to_outlet: bool = False):
     """The H block between ``upper`` (LE -> TE, the passage's lower wall) and ``lower`` + (0, s)
     (its upper wall) with the inflow and outflow extensions; lengths in grid units except upstream,
-    downstream and nose (chords). Returns (points, i_le, i_te, i_nose, i_tail, orthogonal kept)."""
+    downstream and nose (chords). ``to_outlet``: upper and lower already reach the outlet (the
+    C-type passage), there is no downstream extension and n_rest points go upstream.
+    Returns (points, i_le, i_te, i_nose, i_tail, orthogonal kept)."""
     n_blade = len(upper)
     # Periodic lines: upstream from the LE along the inlet angle, downstream from the TE along the outlet angle.
     le, te = upper[0], upper[-1]
     n_up = max(5, int(round(n_rest * upstream / (upstream + downstream))))
-    n_up = min(n_up, n_rest - 5)
+    n_up = n_rest if to_outlet else min(n_up, n_rest - 5)
     n_down = n_rest - n_up
     up = _extension(le, beta1, -upstream * chord, le_ds, n_up)[::-1]
-    down = _extension(te, beta2, downstream * chord, te_ds, n_down)
+    down = _extension(te, beta2, downstream * chord, te_ds, n_down) if n_down else te[None]
     bottom = np.vstack([up[:-1], upper, down[1:]])
     top = np.vstack([up[:-1], lower, down[1:]]) + [0.0, s]  # blade 1's pressure side between the periodic parts
     i_le, i_te = n_up - 1, n_up - 1 + n_blade - 1
@@ -327,7 +332,7 @@ def _passage_block(upper, lower, s, chord, gamma, beta1, beta2, n_rest, upstream
     frac = min(wall_spacing / width, 0.4 / (nj - 1))
     across = tanh_two_sided(nj, frac, frac)
     inlet = up[0] + np.outer(across, [0.0, s])
-    outlet = down[-1] + np.outer(across, [0.0, s])
+    outlet = down[-1] + np.outer(across, top[-1] - bottom[-1] if to_outlet else [0.0, s])
     # The block is built in five TFI pieces (upstream, nose, blade, tail, downstream) that share
     # their i-lines. A straight i-line between the leading edges of neighbouring blades leaves them
     # tangent to the nose (or outside the passage, when staggered) and linear TFI folds, so the edge
@@ -335,11 +340,11 @@ def _passage_block(upper, lower, s, chord, gamma, beta1, beta2, n_rest, upstream
     # blending folds where the nose faces upstream, so only the blade piece between ``nose`` chords
     # from either edge has it; the nose and tail pieces are linear.
     i_nose = i_le + _nose_points(upper, lower, nose)
-    i_tail = i_te - _nose_points(upper[::-1], lower[::-1], nose)
+    i_tail = i_te if to_outlet else i_te - _nose_points(upper[::-1], lower[::-1], nose)
     if i_tail <= i_nose + 1:
         raise InputError(f"{n_blade} blade_points leave no surface points between the nose and the tail "
                          f"({nose:g} chords from each edge): use more blade_points or a smaller nose")
-    bounds = (0, i_le, i_nose, i_tail, i_te, len(bottom) - 1)
+    bounds = (0, i_le, i_nose, i_te) if to_outlet else (0, i_le, i_nose, i_tail, i_te, len(bottom) - 1)
     # Edge lines bulge to follow their bisectors; the nose and tail lines (no corner) stay straighter,
     # nearer the Hermite piece's own lines (a pull of 0.3 gave the least skew in trials).
     cuts = [inlet] + [_edge_line(bottom, top, i, across, 1.0 if i in (i_le, i_te) else 0.3)
@@ -421,6 +426,63 @@ def _o_type(placed, upper, lower, s, chord, gamma, beta1, beta2, n_rest, upstrea
     notes.append("an O block around a sharp trailing edge has a singular corner there")
     return CascadeGrid(multi, placed, chord, s, gamma, beta1, beta2, "O", first_cell, [("jmin", (0, 2 * n - 2))],
                        None, time.perf_counter() - start, notes)
+
+
+def _c_type(placed, s, chord, gamma, beta1, beta2, n, n_rest, upstream, downstream, nj, first_cell, thickness,
+            layers, le_ds, te_ds, nose, orthogonal, progress, notes, start) -> CascadeGrid:
+    """C-type passage grid: a C block around blade 0 and its wake (the wake line leaves the trailing
+    edge along the outlet angle to the outlet; the block is marched by the hyperbolic solver from
+    the first cell to ``thickness`` chords, its ends on the outlet plane) and an H block of the
+    passage from the inlet to the outlet between the C block's outer line (its upper branch on
+    j = 0) and the next blade's (its lower branch + one pitch on j = nj - 1), both point for point.
+    The wake cut is a connection of the C block with itself, as in an airfoil C-grid."""
+    from .hyperbolic import hyperbolic, layer_distances
+
+    thickness = positive_number(thickness, "o_thickness")
+    n_c = integer_at_least(max(nj // 2, 9) if layers is None else layers, "o_layers", 5)
+    if first_cell * (n_c - 1) >= thickness:
+        raise InputError(f"first cell {first_cell:g} chords cannot grow over {n_c} C-block points to "
+                         f"o_thickness {thickness:g} chords: use a thicker C block or fewer o_layers")
+    n_up = min(max(5, int(round(n_rest * upstream / (upstream + downstream)))), n_rest - 5)
+    n_wake = n_rest - n_up  # with the TE, so that the passage block gets ni points
+    te = placed[0]
+    wake = _extension(te, beta2, downstream * chord, te_ds, n_wake)
+    curve = np.vstack([wake[::-1][:-1], placed[::-1], wake[1:]])  # lower wake, blade clockwise, upper wake
+    distances = layer_distances(n_c, first_cell * chord, thickness * chord)
+    c_block = hyperbolic(curve, distances, ends=("constant-x", "constant-x"), progress=progress,
+                         name="c-block").points
+    outer = c_block[:, -1]
+    if _segments_cross(outer, outer + [0.0, s]):
+        raise InputError(f"the C block ({thickness:g} chords thick) of one blade overlaps the next blade's at "
+                         f"pitch {s / chord:g} chords: use a thinner C block (o_thickness)")
+    i_le = n_wake - 1 + n - 1
+    total = len(curve)
+    c_upper, c_lower = outer[i_le:], outer[:i_le + 1][::-1]  # front -> outlet
+    ds = lambda a, b: float(np.linalg.norm(a - b))  # noqa: E731
+    points, h_le, h_end, i_nose, _, orthogonal = _passage_block(
+        c_upper, c_lower, s, chord, gamma, beta1, beta2, n_up, upstream, downstream, ds(c_upper[1], c_upper[0]),
+        te_ds, nj, distances[-1] - distances[-2], nose, orthogonal, progress, notes, to_outlet=True)
+    count, where = _folds(c_block)
+    if count:
+        raise MeshingError(f"the C block around the blade folds at cell {where}: use a thinner C block")
+    h = StructuredGrid(points, name="passage")
+    connections = [Connection(0, "jmin", 0, "jmin", (-1,), "wake-cut", range_a=(0, n_wake - 1),
+                              range_b=(total - n_wake, total - 1)),
+                   Connection(1, "jmin", 0, "jmax", (1,), "c-upper", range_a=(h_le, h_end), range_b=(i_le, total - 1)),
+                   Connection(1, "jmax", 0, "jmax", (-1,), "c-lower", range_a=(h_le, h_end), range_b=(0, i_le),
+                              translation=(0.0, -s)),
+                   Connection(1, "jmin", 1, "jmax", (1,), "periodic_upstream", range_a=(0, h_le), range_b=(0, h_le),
+                              translation=(0.0, s))]
+    wall = (n_wake - 1, total - n_wake)
+    boundaries = [BoundaryPatch(0, "jmin", "wall", "blade", range=wall),
+                  BoundaryPatch(0, "imin", "outflow", "outlet"), BoundaryPatch(0, "imax", "outflow", "outlet"),
+                  BoundaryPatch(1, "imin", "inflow", "inlet"), BoundaryPatch(1, "imax", "outflow", "outlet"),
+                  BoundaryPatch(1, "jmin", "periodic", "periodic_lower", range=(0, h_le)),
+                  BoundaryPatch(1, "jmax", "periodic", "periodic_upper", range=(0, h_le))]
+    multi = MultiBlockGrid([StructuredGrid(c_block, name="c-block"), h], connections, boundaries)
+    multi.check(1e-12)
+    return CascadeGrid(multi, placed, chord, s, gamma, beta1, beta2, "C", first_cell, [("jmin", wall)], None,
+                       time.perf_counter() - start, notes)
 
 
 def _bisector(t_in: np.ndarray, t_out: np.ndarray, left: bool) -> np.ndarray:

@@ -55,6 +55,8 @@ def test_layers_c_grid_naca0012_350x100_does_not_fold(layers_c_0012):
     assert abs(r["first_cell_min"] / 1e-5 - 1) < 0.01 and abs(r["first_cell_max"] / 1e-5 - 1) < 0.01
     assert r["wall_orthogonality_max_deviation_deg"] < 1.0
     assert r["farfield_min"] > 0.95 * 15
+    # The layers hand over to the hyperbolic solver without a jump in the wall-normal spacing.
+    assert r["max_normal_growth"] < 0.2
     assert any("successive layers for the first" in n for n in r["notes"])
 
 
@@ -147,7 +149,10 @@ def test_blunt_c_grid_has_a_base_block(method):
     assert base[0, -1, 1] - base[0, 0, 1] == pytest.approx(foil.te_gap, rel=1e-9)
     multi.check(1e-15)
     rep = r.report()
-    assert rep["folded_cells"] == 0 and abs(rep["first_cell_min"] / 1e-4 - 1) < 0.02
+    assert rep["folded_cells"] == 0
+    assert abs(rep["first_cell_min"] / 1e-4 - 1) < 0.02 and abs(rep["first_cell_max"] / 1e-4 - 1) < 0.02
+    # The base's first cell is the wake's first spacing, the surface spacing at the trailing edge.
+    assert rep["base_first_cell"] == pytest.approx(np.linalg.norm(c[n_wake, 0] - c[n_wake - 1, 0]), rel=0.05)
 
 
 def test_blunt_c_grid_round_trips_through_cgns(tmp_path):

@@ -1,4 +1,5 @@
-"""O-type cascade passage grids: an O block around the blade inside an H block of the passage."""
+"""O- and C-type cascade passage grids: an O block around the blade, or a C block around the blade
+and its wake, inside an H block of the passage."""
 import shutil
 import subprocess
 
@@ -76,3 +77,47 @@ def test_cgns_round_trip_keeps_blocks_connections_and_boundaries(tmp_path, o_row
         pytest.skip("cgnscheck (Debian package cgns-convert) is missing")
     run = subprocess.run([exe, str(path)], capture_output=True, text=True, timeout=60)
     assert run.returncode == 0 and "ERROR" not in run.stdout.upper() and "WARNING" not in run.stdout.upper(), run.stdout
+
+
+@pytest.fixture(scope="module")
+def c_row():
+    return cascade_grid("6412", 0.8, inlet_angle=45, outlet_angle=15, topology="C", ni=161, nj=49,
+                        first_cell=1e-3, o_thickness=0.1)
+
+
+def test_c_type_blocks_do_not_fold_and_the_wall_is_orthogonal(c_row):
+    c, h = (b.points for b in c_row.multiblock.blocks)
+    assert h.shape == (161, 49, 2)
+    for p in (c, h):
+        assert corner_cross_products(p).min() > 0
+    r = c_row.report()
+    assert r["folded_cells"] == 0
+    assert r["wall_orthogonality_max_deviation_deg"] < 1.0
+    assert abs(r["first_cell_min"] / 1e-3 - 1) < 0.01 and abs(r["first_cell_max"] / 1e-3 - 1) < 0.01
+
+
+def test_c_type_wake_cut_and_interfaces_coincide(c_row):
+    c, h = (b.points for b in c_row.multiblock.blocks)
+    cut = next(x for x in c_row.multiblock.connections if x.name == "wake-cut")
+    (a0, a1), (b0, b1) = cut.range_a, cut.range_b
+    assert np.array_equal(c[a0:a1 + 1, 0], c[b0:b1 + 1, 0][::-1])
+    # The wake leaves the trailing edge along the outlet angle and both C ends lie on the outlet plane.
+    d = c[0, 0] - c[a1, 0]
+    assert np.degrees(np.arctan2(d[1], d[0])) == pytest.approx(15.0, abs=1e-9)
+    assert c[0, :, 0] == pytest.approx(c[0, 0, 0]) and c[-1, :, 0] == pytest.approx(c[0, 0, 0])
+    assert h[-1, :, 0] == pytest.approx(c[0, 0, 0])
+    for x in c_row.multiblock.connections:
+        assert c_row.multiblock.mismatch(x) <= 1e-12
+    up = next(x for x in c_row.multiblock.connections if x.name == "periodic_upstream")
+    a, b = up.range_a
+    assert np.allclose(h[a:b + 1, -1] - h[a:b + 1, 0], [0.0, c_row.pitch], rtol=0, atol=1e-12)
+
+
+def test_c_type_cgns_round_trip(tmp_path, c_row):
+    from meshloom.io import read_cgns, write_cgns
+
+    write_cgns(tmp_path / "c.cgns", c_row.multiblock)
+    back = read_cgns(tmp_path / "c.cgns")
+    assert sorted(c.name for c in back.connections) == sorted(c.name for c in c_row.multiblock.connections)
+    assert {p.kind for p in back.boundaries} == {"wall", "inflow", "outflow", "periodic"}
+    back.check(1e-6)
