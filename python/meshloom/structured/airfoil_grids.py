@@ -1,12 +1,17 @@
-"""Body-fitted grids around airfoils: C- and O-topologies (lecture 3.1's branch cuts) marched by
-the hyperbolic solver, optionally solved on by the elliptic solver (method "elliptic": the
-hyperbolic grid is its initial grid and its interior control).
+"""Body-fitted grids around airfoils: C-, O- and H-topologies (lecture 3.1's branch cuts). C and O
+grids are marched by the hyperbolic solver, optionally solved on by the elliptic solver (method
+"elliptic": the hyperbolic grid is its initial grid and its interior control), or built by
+successive layers (method "layers", lecture 3.3, continued by hyperbolic marching where its layers
+grow thicker than the surface spacing; see ``_layers``). H-grids are two TFI blocks (airfoil_h.py).
 
 C-grid (wake cut): the j = 0 line runs from the lower outflow along the wake to the trailing
 edge, clockwise around the airfoil and back along the wake to the upper outflow; the two wake
 halves are the cut, coincident point for point. O-grid (branch cut): the j = 0 line runs
 clockwise around the closed contour (a blunt trailing edge's base included) and the first and
-last i-lines are the cut. Lengths are in chords unless a chord is given.
+last i-lines are the cut. Around a blunt trailing edge the C-grid's wake lines leave the two
+trailing-edge points and a base block fills the wake between them (i from the base to the outflow,
+j from the lower to the upper wake line), connected to the C block along both wake lines. Lengths
+are in chords unless a chord is given.
 """
 from __future__ import annotations
 

@@ -24,6 +24,14 @@ blending, so that grid lines leave the blade surfaces orthogonally with the requ
 chords unless a chord is given. Pieces of the block are cut at the leading and trailing edges by
 i-lines that leave the edges along the bisector of the corner there: an H-grid's cells at the
 edges are skewed by half that corner angle at least, the price of the topology.
+
+O-type (``_o_type``): an O block around the blade, marched by the hyperbolic solver a short
+distance from the wall (lines orthogonal to the blade, the first cell exact), inside an H block
+built as above around the O block's outer line, which has no corners. C-type (``_c_type``): a C
+block around the blade and its wake (from the trailing edge along the outlet angle to the outlet;
+the wake cut is a connection of the block with itself) inside an H block from the inlet to the
+outlet. The inner block's outer line is shared point for point with the H block: its upper half
+on the H block's j = 0 line, its lower half (one pitch up, a periodic connection) on j = nj - 1.
 """
 from __future__ import annotations
 

@@ -167,3 +167,30 @@ def test_blunt_c_grid_round_trips_through_cgns(tmp_path):
     cgnscheck(tmp_path / "c.cgns")
     write_su2(tmp_path / "c.su2", r.multiblock())
     assert (tmp_path / "c.su2").read_text().count("MARKER_TAG= airfoil") == 1  # one marker, surface and base
+
+
+def test_h_grid_follows_an_airfoil_at_incidence():
+    from meshloom.structured.airfoil import airfoil_from_points
+
+    base = naca("2412", n=161)
+    turn = np.radians(8.0)
+    rotation = np.array([[np.cos(turn), np.sin(turn)], [-np.sin(turn), np.cos(turn)]])  # nose up
+    foil = airfoil_from_points(base.points @ rotation.T + [2.0, 1.0])
+    r = airfoil_grid(foil, "H", ni=161, nj=41, first_cell=1e-4, farfield=8)
+    multi = r.multiblock()
+    for b in multi.blocks:
+        assert corner_cross_products(b.points).min() > 0
+    # The cuts run along the chord line (through the leading and trailing edges), not along x.
+    (_, _, (i_le, i_te)), _ = r.walls
+    upper = multi.blocks[0].points
+    le, te = upper[i_le, 0], upper[i_te, 0]
+    assert np.linalg.norm(le - foil.leading_edge) < 1e-3 and np.linalg.norm(te - foil.trailing_edge) < 1e-9
+    chord = te - le
+    given = foil.trailing_edge - foil.leading_edge  # about -8 deg (-8.09: a cambered section's chord line)
+    assert np.degrees(np.arctan2(chord[1], chord[0])) == pytest.approx(np.degrees(np.arctan2(given[1], given[0])),
+                                                                        abs=0.01)
+    assert np.degrees(np.arctan2(chord[1], chord[0])) == pytest.approx(-8.0, abs=0.2)
+    for line in (upper[:i_le + 1, 0], upper[i_te:, 0]):
+        rel = line - le
+        assert np.abs(rel[:, 0] * chord[1] - rel[:, 1] * chord[0]).max() < 1e-9
+    assert r.report()["first_cell_max"] == pytest.approx(1e-4, rel=1e-6)
