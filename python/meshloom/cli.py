@@ -117,7 +117,10 @@ def cmd_airfoil(args) -> int:
         print(f"note: {note}")
     out = Path(args.output)
     _write_structured(result.multiblock(), out, args.format)
-    print(f"wrote {out}: {result.grid} ({args.topology}-grid, {args.method}, {report['seconds'] * 1e3:.0f} ms)")
+    blocks = result.multiblock().blocks
+    shapes = " + ".join(" x ".join(map(str, b.index_shape)) for b in blocks)
+    print(f"wrote {out}: {len(blocks)} block(s), {shapes} points ({args.topology}-grid, {args.method}, "
+          f"{report['seconds'] * 1e3:.0f} ms)")
     keys = ("folded_cells", "max_skew_deg", "max_skew_deg_excluding_trailing_edge", "max_normal_growth",
             "wall_orthogonality_max_deviation_deg", "first_cell_min", "first_cell_max", "farfield_min", "farfield_max")
     for key in keys:
@@ -143,6 +146,8 @@ def _write_structured(grid, path: Path, fmt: str) -> None:
     if fmt in ("plot3d-ascii", "plot3d"):
         io.write_plot3d(path, grid.blocks, ascii=(fmt == "plot3d-ascii"))
     elif fmt == "vts":
+        if len(grid.blocks) != 1:
+            raise InputError(f".vts holds one block, this grid has {len(grid.blocks)}: use cgns, su2 or plot3d")
         io.write_vts(path, grid.blocks[0])
     elif fmt == "cgns":
         io.write_cgns(path, grid)

@@ -265,6 +265,18 @@ def test_airfoil_command_new_topologies_and_layers_write_cgns(tmp_path, capsys, 
     assert {"wall", "farfield"} <= {p.kind for p in grid.boundaries}
 
 
+def test_airfoil_h_grid_as_su2_and_a_single_block_format_refused(tmp_path, capsys):
+    out = tmp_path / "h.su2"
+    assert main(["airfoil", "--naca", "0012", "--topology", "H", "--ni", "121", "--nj", "31", "--first-cell", "1e-4",
+                 "--farfield", "8", "-o", str(out), "--format", "su2"]) == 0
+    text = out.read_text()
+    assert "NZONE" not in text and "MARKER_TAG= airfoil" in text and "MARKER_TAG= farfield" in text
+    assert "2 block(s), 121 x 31 + 121 x 31 points" in capsys.readouterr().out
+    assert main(["airfoil", "--naca", "0012", "--topology", "H", "--ni", "121", "--nj", "31", "--first-cell", "1e-4",
+                 "--farfield", "8", "-o", str(tmp_path / "h.vts"), "--format", "vts"]) == 2
+    assert ".vts holds one block" in capsys.readouterr().err
+
+
 @pytest.mark.parametrize("topology", ["O", "C"])
 def test_cascade_command_o_and_c_topologies(tmp_path, capsys, topology):
     out = tmp_path / "row.cgns"
