@@ -431,6 +431,7 @@ def _o_type(placed, upper, lower, s, chord, gamma, beta1, beta2, n_rest, upstrea
     count, where = _folds(o_block)
     if count:
         raise MeshingError(f"the O block around the blade folds at cell {where}: use a thinner O block")
+    _inner_block_note(notes, "O")
     notes.append("an O block around a sharp trailing edge has a singular corner there")
     return CascadeGrid(multi, placed, chord, s, gamma, beta1, beta2, "O", first_cell, [("jmin", (0, 2 * n - 2))],
                        None, time.perf_counter() - start, notes)
@@ -473,6 +474,7 @@ def _c_type(placed, s, chord, gamma, beta1, beta2, n, n_rest, upstream, downstre
     count, where = _folds(c_block)
     if count:
         raise MeshingError(f"the C block around the blade folds at cell {where}: use a thinner C block")
+    _inner_block_note(notes, "C")
     h = StructuredGrid(points, name="passage")
     connections = [Connection(0, "jmin", 0, "jmin", (-1,), "wake-cut", range_a=(0, n_wake - 1),
                               range_b=(total - n_wake, total - 1)),
@@ -491,6 +493,14 @@ def _c_type(placed, s, chord, gamma, beta1, beta2, n, n_rest, upstream, downstre
     multi.check(1e-12)
     return CascadeGrid(multi, placed, chord, s, gamma, beta1, beta2, "C", first_cell, [("jmin", wall)], None,
                        time.perf_counter() - start, notes)
+
+
+def _inner_block_note(notes: list[str], kind: str) -> None:
+    """The passage block's fallback note, reworded: around an O or C block it is not at the wall."""
+    fallback = "Hermite (orthogonal) blending at the blade folded this passage; the grid is linear TFI"
+    if fallback in notes:
+        notes[notes.index(fallback)] = (f"the passage block around the {kind} block is linear TFI (Hermite blending "
+                                        f"there folded); the {kind} block holds the wall spacing and orthogonality")
 
 
 def _bisector(t_in: np.ndarray, t_out: np.ndarray, left: bool) -> np.ndarray:
