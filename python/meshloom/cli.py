@@ -198,6 +198,73 @@ def cmd_phantom(args) -> int:
     return 0
 
 
+def _seeds(args) -> tuple[list, str]:
+    """The seeds of --seed (mm) or --seed-voxel (indices) and which of the two they are."""
+    if args.seed is not None and args.seed_voxel is not None:
+        raise InputError("give --seed (mm) or --seed-voxel (indices), not both")
+    if args.seed is None and args.seed_voxel is None:
+        raise InputError("give a seed: --seed X Y Z (mm) or --seed-voxel I J K")
+    return (args.seed, "physical") if args.seed is not None else (args.seed_voxel, "voxel")
+
+
+def _add_seed_arguments(p) -> None:
+    p.add_argument("--seed", nargs=3, type=float, action="append", metavar=("X", "Y", "Z"),
+                   help="seed point in patient coordinates, mm (repeat for several seeds)")
+    p.add_argument("--seed-voxel", nargs=3, type=int, action="append", metavar=("I", "J", "K"),
+                   help="seed as voxel indices i, j, k (repeat for several seeds)")
+    p.add_argument("--lower", type=float, help="lowest intensity in the vessel, image units (default: estimated)")
+    p.add_argument("--upper", type=float, help="highest intensity in the vessel, image units (default: none)")
+    p.add_argument("--radius", type=float, default=5.0,
+                   help="mm: neighbourhood of the seeds used to estimate the threshold [5]")
+
+
+def cmd_surface(args) -> int:
+    import json
+
+    from .image.io import read_volume, write_volume
+    from .image.phantom import read_truth, truth_path
+    from .image.vessel import extract_vessel_surface
+    from .io.surfaces import SURFACE_EXTENSIONS, write_surface
+
+    out = Path(args.output)
+    if out.suffix.lower() not in SURFACE_EXTENSIONS:  # say so before the work, not after
+        raise InputError(f"cannot write a surface as {out.suffix!r}: use one of {', '.join(SURFACE_EXTENSIONS)}")
+    volume = read_volume(args.image)
+    seeds, seeds_in = _seeds(args)
+    truth = None
+    if args.truth:
+        truth = read_truth(args.truth)
+    else:
+        try:
+            beside = truth_path(args.image)
+            truth = read_truth(beside) if beside.exists() else None
+        except InputError:
+            truth = None  # a DICOM folder or an odd name: no truth beside it
+    result = extract_vessel_surface(volume, seeds, seeds_in=seeds_in, lower=args.lower, upper=args.upper,
+                                    radius_mm=args.radius, remove_loops=not args.no_loop_removal,
+                                    keep_rings=args.keep_rings, smoothing_mm=args.smoothing, truth=truth,
+                                    progress=None)
+    out.parent.mkdir(parents=True, exist_ok=True)
+    write_surface(out, result.surface)
+    stem = out.with_suffix("")
+    report_path = Path(args.report) if args.report else stem.with_name(stem.name + "-report.json")
+    report = result.report()
+    if args.mask:
+        write_volume(args.mask, result.mask)
+    if not args.no_pictures:
+        from .image.pictures import plot_mip, render_surface
+
+        mip = stem.with_name(stem.name + "-mip.png")
+        picture = stem.with_name(stem.name + ".png")
+        plot_mip(volume, mip, mask=result.mask)
+        render_surface(result.surface, picture)
+        report["pictures"] = [str(mip), str(picture)]
+    report_path.write_text(json.dumps(report, indent=2, default=float) + "\n")
+    print(result)
+    print(f"wrote {out} and {report_path}")
+    return 0
+
+
 def cmd_segment(args) -> int:
     import numpy as np
 
@@ -205,11 +272,7 @@ def cmd_segment(args) -> int:
     from .image.segment import connected_threshold, estimate_thresholds
 
     volume = read_volume(args.image)
-    if args.seed is not None and args.seed_voxel is not None:
-        raise InputError("give --seed (mm) or --seed-voxel (indices), not both")
-    if args.seed is None and args.seed_voxel is None:
-        raise InputError("give a seed: --seed X Y Z (mm) or --seed-voxel I J K")
-    seeds, seeds_in = (args.seed, "physical") if args.seed is not None else (args.seed_voxel, "voxel")
+    seeds, seeds_in = _seeds(args)
     lower, upper = args.lower, args.upper
     if lower is None and upper is None:
         lower, upper = estimate_thresholds(volume, seeds, args.radius, seeds_in=seeds_in)
@@ -400,17 +463,35 @@ def build_parser() -> argparse.ArgumentParser:
                                    "Without --lower/--upper the threshold is estimated by Otsu's method on the "
                                    "voxels within --radius mm of the seeds.")
     p.add_argument("image", help="volume file or DICOM folder")
-    p.add_argument("--seed", nargs=3, type=float, action="append", metavar=("X", "Y", "Z"),
-                   help="seed point in patient coordinates, mm (repeat for several seeds)")
-    p.add_argument("--seed-voxel", nargs=3, type=int, action="append", metavar=("I", "J", "K"),
-                   help="seed as voxel indices i, j, k (repeat for several seeds)")
-    p.add_argument("--lower", type=float, help="lowest intensity in the vessel, image units (default: estimated)")
-    p.add_argument("--upper", type=float, help="highest intensity in the vessel, image units (default: none)")
-    p.add_argument("--radius", type=float, default=5.0,
-                   help="mm: neighbourhood of the seeds used to estimate the threshold [5]")
+    _add_seed_arguments(p)
     p.add_argument("-o", "--output", required=True,
                    help="mask file (.nii.gz, .nii, .nrrd, .nhdr, .mha, .mhd, .vti, .npy, .npz)")
     p.set_defaults(func=cmd_segment)
+
+    p = sub.add_parser("surface", help="vessel surface from an image: segment, remove loops, Marching Tetrahedra",
+                       description="Segment the vessel grown from the seeds (as 'meshloom segment'), cut every loop "
+                                   "of the segmentation where its cross-section is smallest so that the vessel is a "
+                                   "tree (genus 0), and extract its surface by Marching Tetrahedra from the image "
+                                   "inside the segmentation: closed, 2-manifold, oriented outward, in patient "
+                                   "coordinates (mm), with exactly the segmentation's topology. Writes the surface, "
+                                   "a JSON report (topology, loops cut, volume, timings; distance to the exact "
+                                   "surface when a phantom's .truth.json lies beside the image), a maximum-intensity "
+                                   "projection with the segmentation outline (NAME-mip.png) and a rendering "
+                                   "(NAME.png).")
+    p.add_argument("image", help="volume file or DICOM folder")
+    _add_seed_arguments(p)
+    p.add_argument("--keep-rings", action="store_true", help="keep loops of the vessel (real rings) instead of cutting them")
+    p.add_argument("--no-loop-removal", action="store_true", help="skip loop removal: the surface keeps every loop")
+    p.add_argument("--smoothing", type=float,
+                   help="mm: Gaussian smoothing of the image before the surface is extracted, standard deviation "
+                        "[half the smallest voxel spacing; 0 = none]")
+    p.add_argument("-o", "--output", required=True, help="surface file (.vtp, .stl, .ply, .obj, .vtk, .vtu)")
+    p.add_argument("--report", help="JSON report path (default: NAME-report.json beside the surface)")
+    p.add_argument("--mask", help="also write the final (loop-free) segmentation to this volume file")
+    p.add_argument("--truth", help="phantom truth (.truth.json) to measure the surface against "
+                                   "(default: the one beside the image, if any)")
+    p.add_argument("--no-pictures", action="store_true", help="do not write the MIP and rendered PNGs")
+    p.set_defaults(func=cmd_surface)
 
     p = sub.add_parser("volume-info", help="print the geometry and value range of a volume image",
                        description="Print size, spacing (mm), origin (mm), direction (columns: the physical "

@@ -12,6 +12,9 @@ airfoil coordinate files (Selig and Lednicer .dat); volume images (``read_volume
     write_cgns(path, grid, boundaries=None)   read_cgns(path) -> MultiBlockGrid
     write_su2(path, grid, boundaries=None)    (SU2 native mesh, through meshio)
 
+Triangle surfaces (meshloom.surface.TriangleSurface): ``write_surface(path, surface)`` /
+``read_surface(path)`` for .vtp (VTK PolyData), .stl, .ply, .obj, .vtk and .vtu.
+
 Bad or unreadable files raise ``meshloom.InputError`` with a message naming the problem.
 """
 from __future__ import annotations
@@ -23,6 +26,7 @@ from .airfoil_dat import read_airfoil, write_airfoil
 from .cgns import read_cgns, write_cgns
 from .plot3d import read_plot3d, write_plot3d
 from .su2 import su2_markers, write_su2
+from .surfaces import SURFACE_EXTENSIONS, read_surface, read_vtp, write_surface, write_vtp
 from .vtk_structured import read_vtm, read_vts, write_vtm, write_vts
 from ..image.io import read_dicom_series, read_volume, write_volume  # noqa: E402  (volumes: meshloom.image)
 
@@ -32,6 +36,7 @@ __all__ = [
     "read_airfoil", "write_airfoil",
     "read_cgns", "write_cgns", "write_su2", "su2_markers",
     "read_volume", "write_volume", "read_dicom_series",
+    "read_surface", "write_surface", "read_vtp", "write_vtp", "SURFACE_EXTENSIONS",
 ]
 
 # format name -> (extensions, reader returning list[StructuredGrid], writer(path, grids, **kw))

@@ -61,6 +61,26 @@ class TriangleSurface:
         a, b, c = (self.points[self.triangles[:, m]] for m in range(3))
         return float(0.5 * np.linalg.norm(np.cross(b - a, c - a), axis=1).sum())
 
+    def components(self) -> np.ndarray:
+        """(M,) int: the connected component (through shared corners) of every triangle, 0, 1, ..."""
+        from scipy.sparse import coo_matrix
+        from scipy.sparse.csgraph import connected_components
+
+        if len(self.triangles) == 0:
+            return np.zeros(0, np.int64)
+        n = len(self.points)
+        rows = self.triangles[:, [0, 1, 2]].ravel()
+        cols = self.triangles[:, [1, 2, 0]].ravel()
+        graph = coo_matrix((np.ones(len(rows), np.int8), (rows, cols)), shape=(n, n))
+        _, labels = connected_components(graph, directed=False)
+        _, per_triangle = np.unique(labels[self.triangles[:, 0]], return_inverse=True)
+        return per_triangle.reshape(-1).astype(np.int64)
+
+    def genus(self) -> int:
+        """Total genus of a closed orientable surface, sum over its components of (2 - chi) / 2."""
+        count = int(self.components().max()) + 1 if len(self.triangles) else 0
+        return (2 * count - self.euler_characteristic()) // 2
+
     def to_meshio(self):
         import meshio
 

@@ -1,0 +1,169 @@
+"""Triangle-surface files: VTK XML PolyData (.vtp, written and read here, so a surface keeps its
+patch ids and point/cell data exactly), and STL, PLY, OBJ, legacy VTK (.vtk) and .vtu through meshio.
+
+    write_surface(path, surface, point_data=None, cell_data=None)   read_surface(path) -> TriangleSurface
+
+Patch ids (0 wall, then one per inlet/outlet) travel as the cell array ``patch`` where the format
+has cell data (.vtp, .vtk, .vtu); STL, PLY and OBJ (as meshio writes them) carry geometry only.
+"""
+from __future__ import annotations
+
+from pathlib import Path
+from xml.etree import ElementTree as ET
+
+import numpy as np
+
+from .._core import InputError
+from ..surface import TriangleSurface
+from ._common import read_bytes
+from .vtk_structured import _ArrayReader, _data_array, _parse, _write_xml
+
+__all__ = ["write_surface", "read_surface", "write_vtp", "read_vtp", "SURFACE_EXTENSIONS"]
+
+_MESHIO_EXTENSIONS = (".stl", ".ply", ".obj", ".vtk", ".vtu")
+SURFACE_EXTENSIONS = (".vtp",) + _MESHIO_EXTENSIONS
+
+
+def _extension(path) -> str:
+    ext = Path(path).suffix.lower()
+    if ext not in SURFACE_EXTENSIONS:
+        raise InputError(f"cannot tell the surface format of {path} from its extension {ext!r} "
+                         f"(known: {', '.join(SURFACE_EXTENSIONS)})")
+    return ext
+
+
+def _check_surface(surface) -> TriangleSurface:
+    if not isinstance(surface, TriangleSurface):
+        raise InputError(f"surface must be a meshloom.surface.TriangleSurface, got {type(surface).__name__}")
+    if len(surface.triangles) == 0:
+        raise InputError("the surface has no triangles: nothing to write")
+    return surface
+
+
+def _arrays(values: dict | None, count: int, what: str) -> dict[str, np.ndarray]:
+    out = {}
+    for name, array in (values or {}).items():
+        array = np.asarray(array)
+        if array.dtype == bool:
+            array = array.astype(np.uint8)
+        if array.shape[:1] != (count,) or array.ndim > 2:
+            raise InputError(f"{what} data '{name}' must have shape ({count},) or ({count}, ncomp), got {array.shape}")
+        out[str(name)] = np.ascontiguousarray(array, dtype=array.dtype.newbyteorder("<"))
+    return out
+
+
+def write_vtp(path, surface: TriangleSurface, point_data: dict | None = None, cell_data: dict | None = None,
+              ascii: bool = False) -> None:
+    """Write ``surface`` as VTK XML PolyData (inline base64 binary unless ``ascii``)."""
+    surface = _check_surface(surface)
+    points_data = _arrays(point_data, len(surface.points), "point")
+    cells_data = _arrays(cell_data, len(surface.triangles), "cell")
+    if surface.patch is not None:
+        cells_data.setdefault("patch", surface.patch.astype(np.int32))
+    root = ET.Element("VTKFile", type="PolyData", version="1.0", byte_order="LittleEndian", header_type="UInt64")
+    piece = ET.SubElement(ET.SubElement(root, "PolyData"), "Piece", NumberOfPoints=str(len(surface.points)),
+                          NumberOfVerts="0", NumberOfLines="0", NumberOfStrips="0",
+                          NumberOfPolys=str(len(surface.triangles)))
+    for tag, arrays in (("PointData", points_data), ("CellData", cells_data)):
+        section = ET.SubElement(piece, tag)
+        for name, array in arrays.items():
+            _data_array(section, name, array, ascii)
+    _data_array(ET.SubElement(piece, "Points"), "Points", surface.points.astype("<f8"), ascii)
+    polys = ET.SubElement(piece, "Polys")
+    _data_array(polys, "connectivity", surface.triangles.astype("<i8").ravel(), ascii)
+    _data_array(polys, "offsets", np.arange(3, 3 * len(surface.triangles) + 1, 3, dtype="<i8"), ascii)
+    _write_xml(path, root)
+
+
+def read_vtp(path) -> tuple[TriangleSurface, dict, dict]:
+    """(surface, point_data, cell_data) from a VTK XML PolyData file of triangles."""
+    root, appended = _parse(read_bytes(path, "VTK PolyData"), path)
+    if root.get("type") != "PolyData":
+        raise InputError(f"{path}: not a VTK PolyData file (type={root.get('type')!r})")
+    reader = _ArrayReader(root, appended, path)
+    pieces = root.findall("PolyData/Piece")
+    if len(pieces) != 1:
+        raise InputError(f"{path}: expected one Piece, found {len(pieces)}")
+    piece = pieces[0]
+    try:
+        npoints, npolys = int(piece.get("NumberOfPoints", "0")), int(piece.get("NumberOfPolys", "0"))
+    except ValueError:
+        raise InputError(f"{path}: bad NumberOfPoints / NumberOfPolys") from None
+    for other in ("Verts", "Lines", "Strips"):
+        if int(piece.get(f"NumberOf{other}", "0") or 0):
+            raise InputError(f"{path}: the file holds {other.lower()}; a triangle surface has polygons only")
+    points_element = piece.find("Points/DataArray")
+    conn = piece.find("Polys/DataArray[@Name='connectivity']")
+    offsets = piece.find("Polys/DataArray[@Name='offsets']")
+    if points_element is None or conn is None or offsets is None:
+        raise InputError(f"{path}: the Piece needs Points and Polys (connectivity, offsets)")
+    points = reader.read(points_element, npoints)
+    ends = reader.read(offsets, npolys).ravel().astype(np.int64)
+    if npolys and (np.any(np.diff(np.concatenate([[0], ends])) != 3)):
+        raise InputError(f"{path}: only triangles are supported; the file has polygons of other sizes")
+    triangles = reader.read(conn, 3 * npolys).reshape(npolys, 3).astype(np.int64)
+    data = {}
+    for tag, count in (("PointData", npoints), ("CellData", npolys)):
+        data[tag] = {}
+        for element in piece.findall(f"{tag}/DataArray"):
+            values = reader.read(element, count)
+            data[tag][element.get("Name", f"array{len(data[tag])}")] = values[:, 0] if values.shape[1] == 1 else values
+    patch = data["CellData"].get("patch")
+    try:
+        surface = TriangleSurface(points.astype(np.float64), triangles,
+                                  None if patch is None else np.asarray(patch, dtype=np.int32))
+    except InputError as exc:
+        raise InputError(f"{path}: {exc}") from None
+    return surface, data["PointData"], data["CellData"]
+
+
+def write_surface(path, surface: TriangleSurface, point_data: dict | None = None,
+                  cell_data: dict | None = None) -> None:
+    """Write ``surface`` in the format of the extension (.vtp, .stl, .ply, .obj, .vtk, .vtu)."""
+    ext = _extension(path)
+    if ext == ".vtp":
+        write_vtp(path, surface, point_data, cell_data)
+        return
+    import meshio
+
+    surface = _check_surface(surface)
+    mesh = surface.to_meshio()
+    point_arrays = _arrays(point_data, len(surface.points), "point")
+    cell_arrays = _arrays(cell_data, len(surface.triangles), "cell")
+    if ext in (".stl", ".ply", ".obj"):
+        # Geometry only; PLY has no 64-bit integers.
+        mesh = meshio.Mesh(mesh.points, [("triangle", surface.triangles.astype(np.int32))])
+    else:
+        mesh.point_data.update(point_arrays)
+        mesh.cell_data.update({k: [v] for k, v in cell_arrays.items()})
+    kw = {"binary": True} if ext in (".stl", ".ply") else {}
+    try:
+        meshio.write(str(path), mesh, **kw)
+    except OSError as exc:
+        raise InputError(f"cannot write {path}: {exc}") from None
+
+
+def read_surface(path) -> TriangleSurface:
+    """The triangle surface in ``path`` (any of SURFACE_EXTENSIONS); identical points are merged
+    for STL, which stores each triangle's corners separately."""
+    ext = _extension(path)
+    if ext == ".vtp":
+        return read_vtp(path)[0]
+    import meshio
+
+    read_bytes(path, "surface")  # a clear error for missing or unreadable files
+    try:
+        mesh = meshio.read(str(path))
+    except Exception as exc:  # meshio raises many types for bad files
+        raise InputError(f"{path}: not a readable {ext} surface ({exc})") from None
+    blocks = [c.data for c in mesh.cells if c.type == "triangle"]
+    if not blocks:
+        raise InputError(f"{path}: the file has no triangles")
+    triangles = np.vstack(blocks).astype(np.int64)
+    points = np.asarray(mesh.points, dtype=np.float64)
+    if ext == ".stl":
+        points, inverse = np.unique(points, axis=0, return_inverse=True)
+        triangles = inverse.reshape(-1)[triangles]
+    patch = mesh.cell_data.get("patch")
+    patch = np.concatenate(patch).astype(np.int32) if patch is not None and len(blocks) == len(mesh.cells) else None
+    return TriangleSurface(points, triangles, patch)
