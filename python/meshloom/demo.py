@@ -1,5 +1,6 @@
 """``make demo`` / ``meshloom demo``: every structured example of lectures 3.1-3.2 plus a
-multi-block job, written with quality summaries and pictures into one folder."""
+multi-block job, the airfoil and cascade grids, and the vessel phantoms taken from image to
+surface, written with quality or topology reports and pictures into one folder."""
 from __future__ import annotations
 
 import time
@@ -80,6 +81,41 @@ def _cfd_cases(folder: Path) -> list[tuple]:
     return rows
 
 
+def _vessel_cases(folder: Path) -> list[tuple]:
+    """Image to vessel surface (issue 4): the bundled phantoms (generated, with their exact
+    geometry) segmented, freed of loops and turned into surfaces, with pictures and a topology report."""
+    import json
+
+    from .image import make_phantom
+    from .image.pictures import plot_mip, render_surface
+    from .image.vessel import extract_vessel_surface
+    from .io.surfaces import write_surface
+
+    rows = []
+    cases = [
+        ("vessel-tree", dict(kind="tree"), "vascular tree phantom 256 x 256 x 160, 0.3 x 0.3 x 0.4 mm, noise 5 %"),
+        ("vessel-kissing", dict(kind="kissing", shape=(128, 144, 112)),
+         "two branches 0.1 mm apart (a third of a voxel): the loop the segmentation makes is cut"),
+    ]
+    for name, kw, what in cases:
+        start = time.perf_counter()
+        phantom = make_phantom(**kw)
+        phantom.write(folder / f"{name}-image.nii.gz")
+        result = extract_vessel_surface(phantom.volume, phantom.truth.seed_point, truth=phantom.truth)
+        write_surface(folder / f"{name}.vtp", result.surface)
+        write_surface(folder / f"{name}.stl", result.surface)
+        plot_mip(phantom.volume, folder / f"{name}-mip.png", mask=result.mask)
+        render_surface(result.surface, folder / f"{name}.png")
+        report = result.report()
+        (folder / f"{name}-report.json").write_text(json.dumps(report, indent=2, default=float) + "\n")
+        (folder / f"{name}-report.txt").write_text(str(result) + "\n")
+        rows.append((name, report["triangles"], report["genus"], report["distance_to_truth"]["rms_voxel"],
+                     len(report["loops"]["loops"]), time.perf_counter() - start, what))
+        print(f"  {name:20s} {report['triangles']:>9,} triangles  genus {report['genus']}  "
+              f"{rows[-1][4]} loop(s) cut  RMS to the exact surface {rows[-1][3]:.3f} voxel")
+    return rows
+
+
 def run_demo(folder: Path) -> Path:
     folder.mkdir(parents=True, exist_ok=True)
     rows = []
@@ -121,6 +157,14 @@ def run_demo(folder: Path) -> Path:
                 "NAME-quality.txt and NAME.png. Airfoil and cascade grids: NAME.x (Plot3D, unformatted), "
                 "NAME.cgns (cuts, periodic connections and named boundaries), NAME-report.json (folds, skew, growth, "
                 "wall orthogonality, first cell and farfield achieved) and NAME.png / NAME-wall.png."]
+    vessels = _vessel_cases(folder)
+    summary += ["", "| vessel case | triangles | genus | RMS distance to the exact surface [voxel] | loops cut | seconds "
+                "| what |", "|---|---:|---:|---:|---:|---:|---|"]
+    summary += [f"| {n} | {t:,} | {g} | {d:.3f} | {c} | {s:.1f} | {w} |" for n, t, g, d, c, s, w in vessels]
+    summary += ["", "Vessel cases: NAME-image.nii.gz with NAME-image.truth.json (the phantom and its exact geometry), "
+                "NAME.vtp / NAME.stl (the surface), NAME-mip.png (maximum-intensity projection with the segmentation "
+                "outline), NAME.png (rendered surface), NAME-report.json / .txt (topology, loops cut, distance to the "
+                "exact surface)."]
     (folder / "summary.md").write_text("\n".join(summary) + "\n")
     print(f"demo written to {folder.resolve()} (summary.md lists the cases)")
     return folder
