@@ -110,7 +110,7 @@ def _vessel_cases(folder: Path) -> list[tuple]:
         (folder / f"{name}-report.json").write_text(json.dumps(report, indent=2, default=float) + "\n")
         (folder / f"{name}-report.txt").write_text(str(result) + "\n")
         rows.append((name, report["triangles"], report["genus"], report["distance_to_truth"]["rms_voxel"],
-                     len(report["loops"]["loops"]), time.perf_counter() - start, what))
+                     report["loops"]["loops_cut"], time.perf_counter() - start, what))
         print(f"  {name:20s} {report['triangles']:>9,} triangles  genus {report['genus']}  "
               f"{rows[-1][4]} loop(s) cut  RMS to the exact surface {rows[-1][3]:.3f} voxel")
     return rows
