@@ -38,31 +38,50 @@ def _cfd_cases(folder: Path) -> list[tuple]:
     cases = [
         ("naca0012-C", lambda: airfoil_grid(naca("0012"), "C", ni=350, nj=100, first_cell=1.04e-5, farfield=15.0),
          "NACA 0012 C-grid 350 x 100, hyperbolic, first cell 1.04e-5, farfield 15", (-0.05, 1.15, -0.3, 0.3)),
+        ("naca0012-C-elliptic", lambda: airfoil_grid(naca("0012"), "C", ni=350, nj=100, first_cell=1.04e-5,
+                                                     farfield=15.0, method="elliptic"),
+         "NACA 0012 C-grid 350 x 100, elliptic (Winslow with wall control), converged to 1e-8",
+         (-0.05, 1.15, -0.3, 0.3)),
+        ("naca0012-C-layers", lambda: airfoil_grid(naca("0012"), "C", ni=350, nj=100, first_cell=1.04e-5,
+                                                   farfield=15.0, method="layers"),
+         "NACA 0012 C-grid 350 x 100, successive layers through the boundary layer", (-0.05, 1.15, -0.3, 0.3)),
         ("naca4415-O", lambda: airfoil_grid(naca("4415", sharp_te=False), "O", ni=257, nj=80, first_cell=1e-5,
                                             farfield=15.0),
          "NACA 4415 blunt trailing edge, O-grid 257 x 80, hyperbolic", (0.9, 1.06, -0.06, 0.06)),
+        ("naca0012-blunt-C", lambda: airfoil_grid(naca("0012", sharp_te=False), "C", ni=350, nj=100, first_cell=1e-5,
+                                                  farfield=15.0),
+         "NACA 0012 blunt trailing edge, C-grid with a base block", (0.97, 1.05, -0.03, 0.03)),
+        ("naca2412-H", lambda: airfoil_grid(naca("2412"), "H", ni=201, nj=61, first_cell=1e-4, farfield=12.0),
+         "NACA 2412 H-grid: upper and lower blocks on two cuts", (-0.05, 1.1, -0.3, 0.3)),
     ]
     for name, build, what, zoom in cases:
         start = time.perf_counter()
         result = build()
-        io.write_plot3d(folder / f"{name}.x", [result.grid], ascii=False)
+        blocks = result.multiblock().blocks
+        io.write_plot3d(folder / f"{name}.x", blocks, ascii=False)
         io.write_cgns(folder / f"{name}.cgns", result.multiblock())
         report = result.report()
-        (folder / f"{name}-report.json").write_text(json.dumps(report, indent=2) + "\n")
-        plot_grids([result.grid], folder / f"{name}.png", title=f"{name}: {what}")
-        plot_grids([result.grid], folder / f"{name}-wall.png", zoom=zoom, title=f"{name}: near the wall")
-        rows.append((name, result.grid.num_points, report["folded_cells"], report["max_skew_deg"],
+        (folder / f"{name}-report.json").write_text(json.dumps(report, indent=2, default=float) + "\n")
+        plot_grids(blocks, folder / f"{name}.png", title=f"{name}: {what}")
+        plot_grids(blocks, folder / f"{name}-wall.png", zoom=zoom, title=f"{name}: near the wall")
+        rows.append((name, sum(b.num_points for b in blocks), report["folded_cells"], report["max_skew_deg"],
                      time.perf_counter() - start, what))
-    start = time.perf_counter()
-    cascade = cascade_grid("6412", 0.8, inlet_angle=45.0, outlet_angle=15.0, ni=161, nj=49, first_cell=1e-3)
-    io.write_plot3d(folder / "cascade-6412.x", [cascade.grid], ascii=False)
-    io.write_cgns(folder / "cascade-6412.cgns", cascade.multiblock)
-    creport = cascade.report()
-    (folder / "cascade-6412-report.json").write_text(json.dumps(creport, indent=2, default=float) + "\n")
-    plot_grids(cascade.passages(3), folder / "cascade-6412.png",
-               title="NACA 6412 cascade, H-grid 161 x 49, pitch 0.8, inlet 45 deg, outlet 15 deg (3 passages)")
-    rows.append(("cascade-6412", cascade.grid.num_points, creport["folded_cells"], creport["max_skew_deg"],
-                 time.perf_counter() - start, "H-type passage grid, periodic boundaries matched point for point"))
+    for topology, what in (("H", "H-type passage grid, periodic boundaries matched point for point"),
+                           ("O", "O block around the blade inside an H passage block"),
+                           ("C", "C block around the blade and its wake inside an H passage block")):
+        start = time.perf_counter()
+        name = "cascade-6412" if topology == "H" else f"cascade-6412-{topology}"
+        cascade = cascade_grid("6412", 0.8, inlet_angle=45.0, outlet_angle=15.0, topology=topology, ni=161, nj=49,
+                               first_cell=1e-3)
+        blocks = cascade.multiblock.blocks
+        io.write_plot3d(folder / f"{name}.x", blocks, ascii=False)
+        io.write_cgns(folder / f"{name}.cgns", cascade.multiblock)
+        creport = cascade.report()
+        (folder / f"{name}-report.json").write_text(json.dumps(creport, indent=2, default=float) + "\n")
+        plot_grids(cascade.passages(3), folder / f"{name}.png",
+                   title=f"NACA 6412 cascade, {topology}-type, pitch 0.8, inlet 45 deg, outlet 15 deg (3 passages)")
+        rows.append((name, sum(b.num_points for b in blocks), creport["folded_cells"], creport["max_skew_deg"],
+                     time.perf_counter() - start, what))
     # Lecture 3.3: successive layers, the lecture's own cases.
     for name, build, what in [
         ("layers-ellipse", lambda: layer_examples.ellipse(0.25, 5), "ellipse 2 x 0.2, Delta 0.1, N 10, s -5, eps 0.25, damped"),
