@@ -18,6 +18,7 @@ pybind11_add_module(_core MODULE
   structured/airfoil.cpp
   structured/successive_layers.cpp
   structured/elliptic.cpp
+  structured/elliptic_3d.cpp
   io/cgns.cpp
 )
 target_include_directories(_core PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})

@@ -19,6 +19,7 @@ void bind_quality(py::module_& m);
 void bind_airfoil(py::module_& m);
 void bind_successive_layers(py::module_& m);
 void bind_elliptic(py::module_& m);
+void bind_elliptic_3d(py::module_& m);
 void bind_cgns(py::module_& m);
 }  // namespace meshloom::bindings
 
@@ -52,6 +53,7 @@ PYBIND11_MODULE(_core, m) {
   meshloom::bindings::bind_airfoil(structured);
   meshloom::bindings::bind_successive_layers(structured);
   meshloom::bindings::bind_elliptic(structured);
+  meshloom::bindings::bind_elliptic_3d(structured);
   auto io = m.def_submodule("io", "Grid file formats that need a C++ library (CGNS)");
   meshloom::bindings::bind_cgns(io);
 }

@@ -15,6 +15,7 @@ add_executable(meshloom_tests
   test_airfoil.cpp
   test_successive_layers.cpp
   test_elliptic.cpp
+  test_elliptic_3d.cpp
   test_cgns.cpp
 )
 target_link_libraries(meshloom_tests PRIVATE meshloom::meshloom GTest::gtest_main)

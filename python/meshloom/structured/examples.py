@@ -100,3 +100,8 @@ ALL = {
     "curved-box": curved_box,
     "pseudo-rectangular": pseudo_rectangular,
 }
+
+# The exercise domains of lecture 3.4, smoothed by the elliptic solvers.
+from .elliptic_examples import ALL as _ELLIPTIC  # noqa: E402
+
+ALL.update(_ELLIPTIC)

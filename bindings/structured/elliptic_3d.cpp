@@ -1,0 +1,38 @@
+#include <pybind11/stl.h>
+
+#include "convert.hpp"
+#include "meshloom/structured/elliptic_3d.hpp"
+
+namespace meshloom::bindings {
+
+void bind_elliptic_3d(py::module_& m) {
+  m.def("elliptic_3d", [](const py::handle& initial, std::array<bool, 3> periodic, bool interior_control,
+                          int smoothing_passes, double tolerance, int max_iterations, py::object progress) {
+    auto grid = to_grid3(initial, "initial grid");
+    structured::Elliptic3dOptions o;
+    o.periodic = periodic;
+    o.interior_control = interior_control;
+    o.smoothing_passes = smoothing_passes;
+    o.tolerance = tolerance;
+    o.max_iterations = max_iterations;
+    o.progress = python_progress(progress);
+    structured::Elliptic3dResult r;
+    {
+      py::gil_scoped_release release;
+      r = structured::elliptic_3d(grid, o);
+    }
+    py::dict out;
+    out["iterations"] = r.iterations;
+    out["linear_iterations"] = r.linear_iterations;
+    out["residual"] = r.residual;
+    out["initial_residual"] = r.initial_residual;
+    out["converged"] = r.converged;
+    out["points"] = to_numpy(std::move(r.grid));
+    return out;
+  }, py::arg("initial"), py::arg("periodic"), py::arg("interior_control"), py::arg("smoothing_passes"),
+     py::arg("tolerance"), py::arg("max_iterations"), py::arg("progress"),
+     "3-D elliptic (Winslow) solve from a float64 (ni, nj, nk, 3) initial grid (copied); returns a dict with "
+     "points (float64 (ni, nj, nk, 3)), iterations, linear_iterations, residual, initial_residual, converged.");
+}
+
+}  // namespace meshloom::bindings

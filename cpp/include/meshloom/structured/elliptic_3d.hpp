@@ -1,0 +1,53 @@
+#pragma once
+// Elliptic grid generation in 3-D (lecture 3.4, eq. 3.4.1 transformed to computational space):
+// the Winslow / Thompson-Thames-Mastin equations with P, Q, R control functions in the scaled form
+//     sum_ij G_ij r_{xi^i xi^j} + sum_i G_ii P_i r_{xi^i} = 0,   (P_0, P_1, P_2) = (P, Q, R)
+// where G_ij = a_i . a_j = J^2 g^ij are the metric cofactors, a_0 = r_eta x r_zeta,
+// a_1 = r_zeta x r_xi, a_2 = r_xi x r_eta (J grad xi^i = a_i). Scaling P_i by G_ii keeps them
+// O(ln growth ratio) per index step, independent of the grid's size, as in 2-D.
+//  - Interior control: the P, Q, R that make the initial grid an exact solution (J P_i =
+//    -(L r . a_i) / G_ii with L r the second-derivative part), each smoothed across its own
+//    direction (P in eta and zeta...), so the grid keeps the initial point distributions while
+//    its kinks are smoothed. control none: P = Q = R = 0, plain Winslow.
+//  - Periodic directions: the first and last planes of that index are the same points (a
+//    cylinder's or an annulus' branch cut); the cut is solved through, so lines cross it smoothly.
+//  - All other boundary points stay fixed.
+// Picard iteration with Anderson acceleration: the coefficients are frozen at the current grid and
+// the linear system (one operator for x, y and z) is solved by BiCGSTAB preconditioned with a
+// geometric multigrid V-cycle (Galerkin coarse operators, symmetric Gauss-Seidel smoothing), so a
+// solve costs about O(N) instead of the O(N^2) of a sparse LU in 3-D.
+#include <array>
+#include <cstddef>
+
+#include "meshloom/progress.hpp"
+#include "meshloom/structured/grid.hpp"
+
+namespace meshloom::structured {
+
+struct Elliptic3dOptions {
+  std::array<bool, 3> periodic{false, false, false};  // index d: planes 0 and n_d - 1 coincide
+  bool interior_control = true;  // false: P = Q = R = 0 (plain Winslow)
+  int smoothing_passes = 5;      // smoothing of the interior control functions
+  // Converged when every point satisfies its equations to `tolerance` of its local cell size: the
+  // largest Jacobi correction divided by the smallest of the point's three spacings.
+  double tolerance = 1e-8;
+  int max_iterations = 200;  // outer (Picard) iterations
+  ProgressCallback progress;
+};
+
+struct Elliptic3dResult {
+  Grid3 grid;
+  int iterations = 0;         // outer iterations (one linear solve for x, y, z each)
+  int linear_iterations = 0;  // BiCGSTAB iterations over all outer iterations and components
+  double residual = 0;        // relative residual at the end (see Elliptic3dOptions::tolerance)
+  double initial_residual = 0;
+  bool converged = false;
+};
+
+// InputError for fewer than 3 points in a direction (4 in a periodic one), non-finite
+// coordinates, bad options, periodic planes that do not coincide, or a folded initial grid (a
+// cell corner with a non-positive Jacobian relative to the grid's orientation); MeshingError if
+// the iteration cannot avoid folding a cell.
+Elliptic3dResult elliptic_3d(const Grid3& initial, const Elliptic3dOptions& options = {});
+
+}  // namespace meshloom::structured

@@ -1,0 +1,471 @@
+#include "meshloom/structured/elliptic_3d.hpp"
+
+#include <Eigen/Dense>
+#include <Eigen/Sparse>
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "internal/box_multigrid.hpp"
+#include "meshloom/errors.hpp"
+
+namespace meshloom::structured {
+namespace {
+
+using Vec3 = std::array<double, 3>;
+Vec3 sub(const Vec3& a, const Vec3& b) { return {a[0] - b[0], a[1] - b[1], a[2] - b[2]}; }
+Vec3 cross(const Vec3& a, const Vec3& b) {
+  return {a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]};
+}
+double dot(const Vec3& a, const Vec3& b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
+
+// Offsets of the 27-point neighbourhood, index (di + 1) * 9 + (dj + 1) * 3 + (dk + 1).
+constexpr int offset(int di, int dj, int dk) { return (di + 1) * 9 + (dj + 1) * 3 + (dk + 1); }
+constexpr int kCentre = offset(0, 0, 0);
+int face(int d, int s) { return offset(d == 0 ? s : 0, d == 1 ? s : 0, d == 2 ? s : 0); }
+int edge(int d, int sd, int e, int se) {
+  int o[3] = {0, 0, 0};
+  o[d] = sd;
+  o[e] = se;
+  return offset(o[0], o[1], o[2]);
+}
+
+struct Solver {
+  std::array<std::size_t, 3> n{}, first{}, m{};  // points, first unknown index, unknowns per direction
+  std::array<bool, 3> periodic{};
+  std::vector<Vec3> p;     // grid points, flat (i * n1 + j) * n2 + k
+  std::vector<Vec3> ctl;   // P, Q, R per point
+  std::vector<long> unknown;  // per flat index of a master point: its unknown number, or -1
+
+  std::size_t at(std::size_t i, std::size_t j, std::size_t k) const { return (i * n[1] + j) * n[2] + k; }
+  // The one stored copy of a point: a periodic direction's last plane is its first.
+  std::size_t master(std::array<long, 3> c) const {
+    for (std::size_t d = 0; d < 3; ++d)
+      if (periodic[d]) {
+        const long period = long(n[d] - 1);
+        c[d] = ((c[d] % period) + period) % period;
+      }
+    return at(std::size_t(c[0]), std::size_t(c[1]), std::size_t(c[2]));
+  }
+  void sync_copies() {
+    for (std::size_t i = 0; i < n[0]; ++i)
+      for (std::size_t j = 0; j < n[1]; ++j)
+        for (std::size_t k = 0; k < n[2]; ++k) {
+          const std::size_t q = at(i, j, k), c = master({long(i), long(j), long(k)});
+          if (q != c) p[q] = p[c];
+        }
+  }
+
+  using Stencil = std::array<std::uint32_t, 27>;
+  Stencil stencil(std::size_t i, std::size_t j, std::size_t k) const {
+    Stencil s{};
+    for (int di = -1; di <= 1; ++di)
+      for (int dj = -1; dj <= 1; ++dj)
+        for (int dk = -1; dk <= 1; ++dk)
+          s[std::size_t(offset(di, dj, dk))] =
+              std::uint32_t(master({long(i) + di, long(j) + dj, long(k) + dk}));
+    return s;
+  }
+
+  struct Metrics {
+    Vec3 rd[3], a[3];  // first derivatives and cofactor vectors
+    double G[3][3];
+  };
+  Metrics metrics(const Stencil& s) const {
+    Metrics M;
+    for (int d = 0; d < 3; ++d) {
+      const Vec3 v = sub(p[s[std::size_t(face(d, 1))]], p[s[std::size_t(face(d, -1))]]);
+      M.rd[d] = {0.5 * v[0], 0.5 * v[1], 0.5 * v[2]};
+    }
+    M.a[0] = cross(M.rd[1], M.rd[2]);
+    M.a[1] = cross(M.rd[2], M.rd[0]);
+    M.a[2] = cross(M.rd[0], M.rd[1]);
+    for (int d = 0; d < 3; ++d)
+      for (int e = 0; e < 3; ++e) M.G[d][e] = dot(M.a[d], M.a[e]);
+    return M;
+  }
+  // The second-derivative part sum_ij G_ij r_{ij} of the equations (a vector).
+  Vec3 second_part(const Stencil& s, const Metrics& M) const {
+    Vec3 L{0, 0, 0};
+    const Vec3& c = p[s[kCentre]];
+    for (int d = 0; d < 3; ++d) {
+      const Vec3& a = p[s[std::size_t(face(d, 1))]];
+      const Vec3& b = p[s[std::size_t(face(d, -1))]];
+      for (int x = 0; x < 3; ++x) L[std::size_t(x)] += M.G[d][d] * (a[std::size_t(x)] - 2 * c[std::size_t(x)] + b[std::size_t(x)]);
+      for (int e = d + 1; e < 3; ++e) {
+        const Vec3& pp = p[s[std::size_t(edge(d, 1, e, 1))]];
+        const Vec3& mm = p[s[std::size_t(edge(d, -1, e, -1))]];
+        const Vec3& pm = p[s[std::size_t(edge(d, 1, e, -1))]];
+        const Vec3& mp = p[s[std::size_t(edge(d, -1, e, 1))]];
+        for (int x = 0; x < 3; ++x)
+          L[std::size_t(x)] += 0.5 * M.G[d][e] * (pp[std::size_t(x)] + mm[std::size_t(x)] - pm[std::size_t(x)] - mp[std::size_t(x)]);
+      }
+    }
+    return L;
+  }
+
+  // The frozen-coefficient equation of a point divided by 2 (G00 + G11 + G22), so that the
+  // centre coefficient is -1: weights of the +d and -d neighbours and of the cross terms
+  // (+d+e and -d-e get `cross`, +d-e and -d+e get -`cross`).
+  struct Row {
+    double plus[3], minus[3], cross[3];  // cross: (0,1), (0,2), (1,2)
+    double scale;                        // the smallest of the three spacings
+  };
+  Row row(const Stencil& s, const Vec3& control) const {
+    const Metrics M = metrics(s);
+    const double D = 2 * (M.G[0][0] + M.G[1][1] + M.G[2][2]);
+    Row r;
+    for (int d = 0; d < 3; ++d) {
+      r.plus[d] = M.G[d][d] * (1 + 0.5 * control[std::size_t(d)]) / D;
+      r.minus[d] = M.G[d][d] * (1 - 0.5 * control[std::size_t(d)]) / D;
+    }
+    r.cross[0] = 0.5 * M.G[0][1] / D;
+    r.cross[1] = 0.5 * M.G[0][2] / D;
+    r.cross[2] = 0.5 * M.G[1][2] / D;
+    r.scale = std::sqrt(std::min({dot(M.rd[0], M.rd[0]), dot(M.rd[1], M.rd[1]), dot(M.rd[2], M.rd[2])}));
+    return r;
+  }
+  // (weight, neighbour offset) pairs of a row, the centre excluded.
+  template <class F>
+  static void for_each_weight(const Row& r, F&& f) {
+    for (int d = 0; d < 3; ++d) {
+      f(r.plus[d], face(d, 1));
+      f(r.minus[d], face(d, -1));
+    }
+    const int pairs[3][2] = {{0, 1}, {0, 2}, {1, 2}};
+    for (int c = 0; c < 3; ++c) {
+      const int d = pairs[c][0], e = pairs[c][1];
+      f(r.cross[c], edge(d, 1, e, 1));
+      f(r.cross[c], edge(d, -1, e, -1));
+      f(-r.cross[c], edge(d, 1, e, -1));
+      f(-r.cross[c], edge(d, -1, e, 1));
+    }
+  }
+  Vec3 apply(const Row& r, const Stencil& s) const {
+    Vec3 v = p[s[kCentre]];
+    v = {-v[0], -v[1], -v[2]};
+    for_each_weight(r, [&](double w, int o) {
+      const Vec3& q = p[s[std::size_t(o)]];
+      v[0] += w * q[0];
+      v[1] += w * q[1];
+      v[2] += w * q[2];
+    });
+    return v;
+  }
+  // The control functions that make the grid an exact solution at this point:
+  // sum_d G_dd P_d r_d = -L, and r_d . a_e = J delta_de gives P_e = -(L . a_e) / (J G_ee).
+  Vec3 inverse_control(const Stencil& s) const {
+    const Metrics M = metrics(s);
+    const Vec3 L = second_part(s, M);
+    const double J = dot(M.rd[0], M.a[0]);
+    Vec3 c;
+    for (int d = 0; d < 3; ++d) c[std::size_t(d)] = -dot(L, M.a[d]) / (J * M.G[d][d]);
+    return c;
+  }
+
+  // Corner Jacobians of cell (i, j, k): the triple product of its three edges at each corner,
+  // signed so that all eight are positive for a right-handed cell. Returns the smallest.
+  double min_corner_jacobian(std::size_t i, std::size_t j, std::size_t k) const {
+    double worst = 1e300;
+    for (int c = 0; c < 8; ++c) {
+      const int b[3] = {c & 1, (c >> 1) & 1, (c >> 2) & 1};
+      const Vec3& o = p[at(i + std::size_t(b[0]), j + std::size_t(b[1]), k + std::size_t(b[2]))];
+      Vec3 e[3];
+      double sign = 1;
+      for (int d = 0; d < 3; ++d) {
+        int f[3] = {b[0], b[1], b[2]};
+        f[d] = 1 - f[d];
+        e[d] = sub(p[at(i + std::size_t(f[0]), j + std::size_t(f[1]), k + std::size_t(f[2]))], o);
+        if (b[d]) sign = -sign;
+      }
+      worst = std::min(worst, sign * dot(e[0], cross(e[1], e[2])));
+    }
+    return worst;
+  }
+  double orientation() const {
+    double sum = 0;
+    for (std::size_t i = 0; i + 1 < n[0]; ++i)
+      for (std::size_t j = 0; j + 1 < n[1]; ++j)
+        for (std::size_t k = 0; k + 1 < n[2]; ++k) {
+          const Vec3& a = p[at(i, j, k)];
+          sum += dot(sub(p[at(i + 1, j, k)], a), cross(sub(p[at(i, j + 1, k)], a), sub(p[at(i, j, k + 1)], a)));
+        }
+    return sum >= 0 ? 1 : -1;
+  }
+  // The first cell with a corner Jacobian that does not have the orientation's sign, or false.
+  bool folded(double sign, std::array<std::size_t, 3>& cell) const {
+    for (std::size_t i = 0; i + 1 < n[0]; ++i)
+      for (std::size_t j = 0; j + 1 < n[1]; ++j)
+        for (std::size_t k = 0; k + 1 < n[2]; ++k) {
+          // A left-handed grid has all corner Jacobians negative: mirror the sign test.
+          const double w = sign > 0 ? min_corner_jacobian(i, j, k) : -max_corner_jacobian(i, j, k);
+          if (!(w > 0)) {
+            cell = {i, j, k};
+            return true;
+          }
+        }
+    return false;
+  }
+  double max_corner_jacobian(std::size_t i, std::size_t j, std::size_t k) const {
+    double best = -1e300;
+    for (int c = 0; c < 8; ++c) {
+      const int b[3] = {c & 1, (c >> 1) & 1, (c >> 2) & 1};
+      const Vec3& o = p[at(i + std::size_t(b[0]), j + std::size_t(b[1]), k + std::size_t(b[2]))];
+      Vec3 e[3];
+      double sign = 1;
+      for (int d = 0; d < 3; ++d) {
+        int f[3] = {b[0], b[1], b[2]};
+        f[d] = 1 - f[d];
+        e[d] = sub(p[at(i + std::size_t(f[0]), j + std::size_t(f[1]), k + std::size_t(f[2]))], o);
+        if (b[d]) sign = -sign;
+      }
+      best = std::max(best, sign * dot(e[0], cross(e[1], e[2])));
+    }
+    return best;
+  }
+};
+
+std::string cell_text(const std::array<std::size_t, 3>& c) {
+  return "(" + std::to_string(c[0]) + ", " + std::to_string(c[1]) + ", " + std::to_string(c[2]) + ")";
+}
+
+}  // namespace
+
+Elliptic3dResult elliptic_3d(const Grid3& initial, const Elliptic3dOptions& o) {
+  validate(initial, "initial grid");
+  require(o.tolerance > 0, "tolerance must be positive");
+  require(o.max_iterations > 0, "max_iterations must be positive");
+  require(o.smoothing_passes >= 0, "smoothing_passes must be >= 0");
+  Solver S;
+  S.n = {initial.ni, initial.nj, initial.nk};
+  S.periodic = o.periodic;
+  const char* names[3] = {"i", "j", "k"};
+  for (std::size_t d = 0; d < 3; ++d) {
+    const std::size_t need = S.periodic[d] ? 4 : 3;
+    require(S.n[d] >= need, std::string("elliptic_3d needs at least ") + std::to_string(need) + " points in " +
+                                names[d] + (S.periodic[d] ? " (periodic)" : "") + ", got " + std::to_string(S.n[d]));
+    S.first[d] = S.periodic[d] ? 0 : 1;
+    S.m[d] = S.periodic[d] ? S.n[d] - 1 : S.n[d] - 2;
+  }
+  require(S.n[0] * S.n[1] * S.n[2] < (std::size_t(1) << 31), "elliptic_3d: the grid is too large");
+  const std::size_t N = S.n[0] * S.n[1] * S.n[2];
+  S.p.resize(N);
+  double scale = 0;
+  for (std::size_t q = 0; q < N; ++q) {
+    for (std::size_t x = 0; x < 3; ++x) {
+      S.p[q][x] = initial.xyz[3 * q + x];
+      scale = std::max(scale, std::abs(S.p[q][x]));
+    }
+  }
+  for (std::size_t d = 0; d < 3; ++d) {
+    if (!S.periodic[d]) continue;
+    for (std::size_t i = 0; i < S.n[0]; ++i)
+      for (std::size_t j = 0; j < S.n[1]; ++j)
+        for (std::size_t k = 0; k < S.n[2]; ++k) {
+          std::array<std::size_t, 3> c{i, j, k};
+          if (c[d] != S.n[d] - 1) continue;
+          std::array<std::size_t, 3> f = c;
+          f[d] = 0;
+          const Vec3 gap = sub(S.p[S.at(i, j, k)], S.p[S.at(f[0], f[1], f[2])]);
+          require(std::sqrt(dot(gap, gap)) <= 1e-9 * scale,
+                  std::string("periodic ") + names[d] + ": the first and last planes must coincide (point " +
+                      cell_text(c) + " differs from " + cell_text(f) + ")");
+        }
+  }
+  S.sync_copies();  // copies exactly equal, not just within the tolerance
+  const double sign = S.orientation();
+  {
+    std::array<std::size_t, 3> cell;
+    if (S.folded(sign, cell))
+      throw InputError("elliptic_3d: the initial grid has a folded or degenerate cell " + cell_text(cell) +
+                       " (a corner Jacobian of the wrong sign or zero); start from an unfolded grid");
+  }
+
+  // Unknowns: the box of interior master points, numbered in tensor order for the multigrid.
+  S.unknown.assign(N, -1);
+  std::vector<std::size_t> points;
+  for (std::size_t a = 0; a < S.m[0]; ++a)
+    for (std::size_t b = 0; b < S.m[1]; ++b)
+      for (std::size_t c = 0; c < S.m[2]; ++c) {
+        const std::size_t q = S.at(a + S.first[0], b + S.first[1], c + S.first[2]);
+        S.unknown[q] = long(points.size());
+        points.push_back(q);
+      }
+  const std::size_t n = points.size();
+  std::vector<Solver::Stencil> stencils(n);
+  for (std::size_t u = 0; u < n; ++u) {
+    const std::size_t q = points[u];
+    stencils[u] = S.stencil(q / (S.n[1] * S.n[2]), (q / S.n[2]) % S.n[1], q % S.n[2]);
+  }
+
+  // Interior control from the initial grid; P_d smoothed across direction d (over the two other
+  // directions), where it carries the distribution of the d-lines.
+  S.ctl.assign(N, Vec3{0, 0, 0});
+  if (o.interior_control)
+    for (std::size_t u = 0; u < n; ++u) S.ctl[points[u]] = S.inverse_control(stencils[u]);
+  {
+    std::vector<Vec3> next;
+    for (int pass = 0; pass < o.smoothing_passes && o.interior_control; ++pass) {
+      next = S.ctl;
+      for (std::size_t u = 0; u < n; ++u) {
+        const auto& st = stencils[u];
+        for (int d = 0; d < 3; ++d)
+          for (int e = 0; e < 3; ++e) {
+            if (e == d) continue;
+            const std::size_t a = st[std::size_t(face(e, 1))], b = st[std::size_t(face(e, -1))];
+            if (S.unknown[a] < 0 || S.unknown[b] < 0) continue;
+            // Two half-weight passes per sweep, one per cross direction.
+            double& v = next[points[u]][std::size_t(d)];
+            v += 0.25 * (0.5 * (S.ctl[a][std::size_t(d)] + S.ctl[b][std::size_t(d)]) - S.ctl[points[u]][std::size_t(d)]);
+          }
+      }
+      S.ctl.swap(next);
+    }
+  }
+
+  std::vector<Solver::Row> rows(n);
+  Eigen::MatrixXd defect(Eigen::Index(n), 3);
+  auto residual = [&] {
+    double worst = 0;
+    for (std::size_t u = 0; u < n; ++u) {
+      rows[u] = S.row(stencils[u], S.ctl[points[u]]);
+      const Vec3 r = S.apply(rows[u], stencils[u]);
+      for (int x = 0; x < 3; ++x) defect(Eigen::Index(u), x) = r[std::size_t(x)];
+      worst = std::max(worst, std::sqrt(dot(r, r)) / rows[u].scale);
+    }
+    return worst;
+  };
+  internal::BoxMultigrid mg;
+  auto build = [&] {
+    std::vector<Eigen::Triplet<double>> triplets;
+    triplets.reserve(19 * n);
+    for (std::size_t u = 0; u < n; ++u) {
+      const auto& st = stencils[u];
+      triplets.emplace_back(long(u), long(u), -1.0);
+      Solver::for_each_weight(rows[u], [&](double w, int off) {
+        const long c = S.unknown[st[std::size_t(off)]];
+        if (c >= 0) triplets.emplace_back(long(u), c, w);
+      });
+    }
+    internal::BoxMultigrid::Matrix A{long(n), long(n)};
+    A.setFromTriplets(triplets.begin(), triplets.end());
+    mg.setup(std::move(A), S.m, S.periodic);
+  };
+
+  Elliptic3dResult result;
+  double res = residual();
+  result.initial_residual = res;
+  // Progress: the fraction of the residual's way (in decades) to the tolerance. Long linear
+  // solves also call the callback every few inner iterations, so Ctrl-C is never far away.
+  Progress progress(o.progress, "elliptic 3-D solve", 1000);
+  const double decades = std::max(1e-9, std::log10(res / o.tolerance));
+  double fraction = 0;
+  auto report = [&](double now) {
+    fraction = std::clamp(std::log10(result.initial_residual / std::max(now, 1e-300)) / decades, fraction, 0.999);
+    progress.update(std::size_t(1000 * fraction));
+  };
+  int ticks = 0;
+  auto tick = [&] {
+    if (o.progress && ++ticks % 4 == 0 && !o.progress(fraction, "elliptic 3-D solve")) throw Cancelled();
+  };
+
+  // Anderson acceleration of the fixed-point map u -> u + A^{-1}(-r(u)), as in 2-D.
+  const int depth = 6;
+  const Eigen::Index m3 = Eigen::Index(3 * n);
+  Eigen::VectorXd u(m3), f(m3), g(m3), f_prev(m3), g_prev(m3);
+  std::vector<Eigen::VectorXd> dF, dG;
+  for (std::size_t k = 0; k < n; ++k)
+    for (int x = 0; x < 3; ++x) u(Eigen::Index(k + std::size_t(x) * n)) = S.p[points[k]][std::size_t(x)];
+  auto set_grid = [&](const Eigen::VectorXd& v) {
+    for (std::size_t k = 0; k < n; ++k)
+      for (int x = 0; x < 3; ++x) S.p[points[k]][std::size_t(x)] = v(Eigen::Index(k + std::size_t(x) * n));
+    S.sync_copies();
+  };
+  bool rebuild = true;
+  double best = res;
+  int it = 0, best_it = 0, since_build = 0;
+  std::array<Eigen::VectorXd, 3> step;
+  for (auto& s : step) s = Eigen::VectorXd::Zero(Eigen::Index(n));
+  for (; it < o.max_iterations && !(res < o.tolerance); ++it) {
+    if (rebuild) {
+      build();
+      rebuild = false;
+      since_build = 0;
+    }
+    ++since_build;
+    for (int x = 0; x < 3; ++x) {
+      // Inexact solves: the outer iteration corrects what the inner one leaves.
+      step[std::size_t(x)].setZero();
+      result.linear_iterations += mg.bicgstab(-defect.col(x), step[std::size_t(x)], 1e-3, 100, tick);
+      f.segment(Eigen::Index(std::size_t(x) * n), Eigen::Index(n)) = step[std::size_t(x)];
+    }
+    g = u + f;
+    if (it > 0) {
+      dF.push_back(f - f_prev);
+      dG.push_back(g - g_prev);
+      if (int(dF.size()) > depth) {
+        dF.erase(dF.begin());
+        dG.erase(dG.begin());
+      }
+    }
+    f_prev = f;
+    g_prev = g;
+    Eigen::VectorXd next_u = g;
+    if (!dF.empty()) {
+      Eigen::MatrixXd F(m3, Eigen::Index(dF.size()));
+      for (std::size_t c = 0; c < dF.size(); ++c) F.col(Eigen::Index(c)) = dF[c];
+      const Eigen::VectorXd gamma = (F.transpose() * F).ldlt().solve(F.transpose() * f);
+      for (std::size_t c = 0; c < dG.size(); ++c) next_u -= gamma(Eigen::Index(c)) * dG[c];
+    }
+    set_grid(next_u);
+    std::array<std::size_t, 3> cell;
+    double omega = 1;
+    if (S.folded(sign, cell)) {
+      // Accelerated or full steps that fold a cell are replaced by damped plain steps.
+      dF.clear();
+      dG.clear();
+      for (int tries = 0;; ++tries) {
+        next_u = u + omega * f;
+        set_grid(next_u);
+        if (!S.folded(sign, cell)) break;
+        if (tries == 20) {
+          std::ostringstream msg;
+          msg << "elliptic_3d folded cell " << cell_text(cell) << " at iteration " << it + 1
+              << ": start from a better initial grid or smooth the control functions less";
+          throw MeshingError(msg.str());
+        }
+        omega *= 0.5;
+      }
+    }
+    u = next_u;
+    const double next = residual();
+    if (!std::isfinite(next)) throw MeshingError("elliptic_3d diverged at iteration " + std::to_string(it + 1));
+    // Fresh coefficients (and history) when the old operator lets the residual jump or stall,
+    // and every few steps anyway, since the frozen operator's lag limits the contraction.
+    if (next < best) {
+      best = next;
+      best_it = it;
+    }
+    if (!(next < 5 * res) || it - best_it > 12 || omega < 1 || since_build >= 8) {
+      best_it = it;
+      rebuild = true;
+      dF.clear();
+      dG.clear();
+    }
+    res = next;
+    report(res);
+  }
+  progress.finish();
+  result.iterations = it;
+  result.residual = res;
+  result.converged = res < o.tolerance;
+  result.grid = Grid3(S.n[0], S.n[1], S.n[2]);
+  for (std::size_t q = 0; q < N; ++q)
+    for (std::size_t x = 0; x < 3; ++x) result.grid.xyz[3 * q + x] = S.p[q][x];
+  return result;
+}
+
+}  // namespace meshloom::structured
