@@ -167,3 +167,30 @@ TEST(Elliptic3d, ProgressCanStopTheSolve) {
   EXPECT_THROW(elliptic_3d(mapped(17, 17, 17, box, 0.08), o), Cancelled);
   EXPECT_EQ(calls, 2);
 }
+
+TEST(Elliptic3d, LeftHandedGridsAreSolvedToo) {
+  Grid3 g0 = mapped(9, 9, 9, box, 0.08);
+  for (std::size_t q = 0; q < g0.xyz.size(); q += 3) g0.xyz[q] = -g0.xyz[q];  // mirror x
+  Elliptic3dOptions o;
+  o.interior_control = false;
+  const auto r = elliptic_3d(g0, o);
+  EXPECT_TRUE(r.converged);
+  Grid3 exact = mapped(9, 9, 9, box, 0);
+  for (std::size_t q = 0; q < exact.xyz.size(); q += 3) exact.xyz[q] = -exact.xyz[q];
+  for (std::size_t q = 0; q < exact.xyz.size(); ++q) EXPECT_NEAR(r.grid.xyz[q], exact.xyz[q], 1e-7);
+}
+
+TEST(Elliptic3d, LinearIterationsPerSolveStayBoundedWhenTheGridDoubles) {
+  // The multigrid preconditioner's point: BiCGSTAB needs about as many iterations on 33^3 as on
+  // 17^3 (an unpreconditioned or ILU solver would need about twice as many).
+  Elliptic3dOptions o;
+  o.interior_control = false;
+  double per_solve[2];
+  const std::size_t sizes[2] = {17, 33};
+  for (int s = 0; s < 2; ++s) {
+    const auto r = elliptic_3d(mapped(sizes[s], sizes[s], sizes[s], box, 0.08), o);
+    ASSERT_TRUE(r.converged);
+    per_solve[s] = double(r.linear_iterations) / (3.0 * r.iterations);
+  }
+  EXPECT_LT(per_solve[1], 1.5 * per_solve[0]);
+}

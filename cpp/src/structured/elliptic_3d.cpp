@@ -7,6 +7,7 @@
 #include <cstdint>
 #include <sstream>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "internal/box_multigrid.hpp"
@@ -167,9 +168,10 @@ struct Solver {
   }
 
   // Corner Jacobians of cell (i, j, k): the triple product of its three edges at each corner,
-  // signed so that all eight are positive for a right-handed cell. Returns the smallest.
-  double min_corner_jacobian(std::size_t i, std::size_t j, std::size_t k) const {
-    double worst = 1e300;
+  // signed so that all eight are positive for a right-handed cell, negative for a left-handed one.
+  // Returns the smallest and the largest.
+  std::pair<double, double> corner_jacobians(std::size_t i, std::size_t j, std::size_t k) const {
+    double lo = 1e300, hi = -1e300;
     for (int c = 0; c < 8; ++c) {
       const int b[3] = {c & 1, (c >> 1) & 1, (c >> 2) & 1};
       const Vec3& o = p[at(i + std::size_t(b[0]), j + std::size_t(b[1]), k + std::size_t(b[2]))];
@@ -181,9 +183,11 @@ struct Solver {
         e[d] = sub(p[at(i + std::size_t(f[0]), j + std::size_t(f[1]), k + std::size_t(f[2]))], o);
         if (b[d]) sign = -sign;
       }
-      worst = std::min(worst, sign * dot(e[0], cross(e[1], e[2])));
+      const double jac = sign * dot(e[0], cross(e[1], e[2]));
+      lo = std::min(lo, jac);
+      hi = std::max(hi, jac);
     }
-    return worst;
+    return {lo, hi};
   }
   double orientation() const {
     double sum = 0;
@@ -200,31 +204,13 @@ struct Solver {
     for (std::size_t i = 0; i + 1 < n[0]; ++i)
       for (std::size_t j = 0; j + 1 < n[1]; ++j)
         for (std::size_t k = 0; k + 1 < n[2]; ++k) {
-          // A left-handed grid has all corner Jacobians negative: mirror the sign test.
-          const double w = sign > 0 ? min_corner_jacobian(i, j, k) : -max_corner_jacobian(i, j, k);
-          if (!(w > 0)) {
+          const auto [lo, hi] = corner_jacobians(i, j, k);
+          if (!(sign > 0 ? lo > 0 : hi < 0)) {
             cell = {i, j, k};
             return true;
           }
         }
     return false;
-  }
-  double max_corner_jacobian(std::size_t i, std::size_t j, std::size_t k) const {
-    double best = -1e300;
-    for (int c = 0; c < 8; ++c) {
-      const int b[3] = {c & 1, (c >> 1) & 1, (c >> 2) & 1};
-      const Vec3& o = p[at(i + std::size_t(b[0]), j + std::size_t(b[1]), k + std::size_t(b[2]))];
-      Vec3 e[3];
-      double sign = 1;
-      for (int d = 0; d < 3; ++d) {
-        int f[3] = {b[0], b[1], b[2]};
-        f[d] = 1 - f[d];
-        e[d] = sub(p[at(i + std::size_t(f[0]), j + std::size_t(f[1]), k + std::size_t(f[2]))], o);
-        if (b[d]) sign = -sign;
-      }
-      best = std::max(best, sign * dot(e[0], cross(e[1], e[2])));
-    }
-    return best;
   }
 };
 
