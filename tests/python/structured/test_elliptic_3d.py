@@ -160,3 +160,26 @@ def test_progress_is_reported_and_keyboard_interrupt_stops_the_solve():
 def test_accepts_a_structured_grid_and_keeps_its_name():
     r = elliptic_3d(StructuredGrid(box(wobble=0.05), name="b"), control="none")
     assert r.grid.name == "b" and r.iterations > 0 and r.linear_iterations >= r.iterations
+
+
+def test_two_periodic_directions_torus_shell():
+    # A toroidal shell: theta (i) and phi (k) both periodic, r (j) from 0.3 to 0.6; the interior
+    # starts wobbled in theta and comes back to a smooth grid with exact seams.
+    theta = np.linspace(0, 2 * np.pi, 33)
+    r = np.linspace(0.3, 0.6, 7)
+    phi = np.linspace(0, 2 * np.pi, 17)
+    T, R, F = np.meshgrid(theta, r, phi, indexing="ij")
+    wobble = 0.05 * np.sin(3 * T) * np.sin(np.pi * (R - 0.3) / 0.3)
+    T = T + wobble
+    p = np.stack([(2 + R * np.cos(F)) * np.cos(T), (2 + R * np.cos(F)) * np.sin(T), R * np.sin(F)], axis=-1)
+    p[-1], p[:, :, -1] = p[0], p[:, :, 0]
+    res = elliptic_3d(p, periodic=(True, False, True), control="none")
+    q = res.grid.points
+    assert res.converged
+    np.testing.assert_array_equal(q[0], q[-1])
+    np.testing.assert_array_equal(q[:, :, 0], q[:, :, -1])
+    J = corner_jacobians(q)
+    assert (np.sign(J) == np.sign(J.flat[0])).all() and (J != 0).all()
+    # By symmetry the solution has no theta wobble left: points of one (j, k) share their angle step.
+    angle = np.unwrap(np.arctan2(q[..., 1], q[..., 0]), axis=0)
+    np.testing.assert_allclose(np.diff(angle, axis=0), 2 * np.pi / 32, atol=1e-6)
