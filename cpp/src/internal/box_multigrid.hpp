@@ -26,7 +26,7 @@ public:
 
   void setup(Matrix A, std::array<std::size_t, 3> dims, std::array<bool, 3> periodic) {
     levels_.clear();
-    levels_.push_back({std::move(A), Matrix(), Vector(), dims});
+    levels_.push_back({std::move(A), Matrix(), Matrix(), Vector(), dims});
     for (;;) {
       Level& fine = levels_.back();
       fine.diagonal = fine.A.diagonal();
@@ -86,8 +86,9 @@ public:
       Matrix AP = fine.A * P;
       Matrix coarse = R * AP;
       fine.P = std::move(P);
+      fine.R = std::move(R);  // stored row-major: restricting through P^T on the fly is slow
       dims = coarse_dims;
-      levels_.push_back({std::move(coarse), Matrix(), Vector(), dims});
+      levels_.push_back({std::move(coarse), Matrix(), Matrix(), Vector(), dims});
     }
     lu_.compute(Eigen::SparseMatrix<double>(levels_.back().A));
     if (lu_.info() != Eigen::Success) throw MeshingError("multigrid: the coarsest grid equations are singular");
@@ -140,7 +141,7 @@ public:
 
 private:
   struct Level {
-    Matrix A, P;  // P: prolongation from the next coarser level
+    Matrix A, P, R;  // P: prolongation from the next coarser level, R = P^T
     Vector diagonal;
     std::array<std::size_t, 3> dims;
   };
@@ -167,7 +168,7 @@ private:
     }
     x.setZero(b.size());
     sweep(L, b, x, true);
-    const Vector coarse_b = L.P.transpose() * (b - L.A * x);
+    const Vector coarse_b = L.R * (b - L.A * x);
     Vector coarse_x;
     vcycle(level + 1, coarse_b, coarse_x);
     x += L.P * coarse_x;
