@@ -183,3 +183,25 @@ def test_two_periodic_directions_torus_shell():
     # By symmetry the solution has no theta wobble left: points of one (j, k) share their angle step.
     angle = np.unwrap(np.arctan2(q[..., 1], q[..., 0]), axis=0)
     np.testing.assert_allclose(np.diff(angle, axis=0), 2 * np.pi / 32, atol=1e-6)
+
+
+def test_dirichlet_cut_keeps_a_kink_that_the_periodic_cut_removes():
+    # Lecture 3.4: cut points held fixed (periodic=False, the cut planes are then boundary) leave a
+    # kink in the grid lines crossing the cut; solving through the cut smooths it.
+    p0 = elliptic_examples.elliptic_annulus_3d(nk=5, smooth=False).points.copy()
+    # Shift the cut's interior points around the axis (its edges are boundary, they stay).
+    t = 0.08 * np.outer(np.sin(np.pi * np.linspace(0, 1, p0.shape[1])), np.sin(np.pi * np.linspace(0, 1, p0.shape[2])))
+    c, s = np.cos(t), np.sin(t)
+    cut = p0[0].copy()
+    p0[0, ..., 0], p0[0, ..., 1] = c * cut[..., 0] - s * cut[..., 1], s * cut[..., 0] + c * cut[..., 1]
+    p0[-1] = p0[0]
+
+    def kink(points):
+        ring = points[:-1, 8, 2]
+        second = np.linalg.norm(np.roll(ring, 1, axis=0) - 2 * ring + np.roll(ring, -1, axis=0), axis=-1)
+        return second[0] / np.median(second)
+
+    dirichlet = elliptic_3d(p0, control="none").grid.points
+    periodic = elliptic_3d(p0, periodic=(True, False, False), control="none").grid.points
+    assert kink(dirichlet) > 3
+    assert kink(periodic) == pytest.approx(1, rel=1e-6)
