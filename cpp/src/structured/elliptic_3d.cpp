@@ -5,8 +5,11 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <exception>
+#include <functional>
 #include <sstream>
 #include <string>
+#include <thread>
 #include <utility>
 #include <vector>
 
@@ -370,6 +373,7 @@ Elliptic3dResult elliptic_3d(const Grid3& initial, const Elliptic3dOptions& o) {
       for (int x = 0; x < 3; ++x) S.p[points[k]][std::size_t(x)] = v(Eigen::Index(k + std::size_t(x) * n));
     S.sync_copies();
   };
+  const bool two_threads = std::thread::hardware_concurrency() > 1 && n >= 4096;
   bool rebuild = true;
   double best = res;
   int it = 0, best_it = 0, since_build = 0;
@@ -382,10 +386,37 @@ Elliptic3dResult elliptic_3d(const Grid3& initial, const Elliptic3dOptions& o) {
       since_build = 0;
     }
     ++since_build;
-    for (int x = 0; x < 3; ++x) {
-      // Inexact solves: the outer iteration corrects what the inner one leaves.
+    // Inexact solves (the outer iteration corrects what the inner one leaves), z on a second
+    // thread when there is one: the three solves are independent, so the result does not depend
+    // on it. Only this thread reports progress.
+    int counts[3] = {0, 0, 0};
+    auto solve = [&](int x, const std::function<void()>& on_tick) {
       step[std::size_t(x)].setZero();
-      result.linear_iterations += mg.bicgstab(-defect.col(x), step[std::size_t(x)], 1e-3, 100, tick);
+      counts[x] = mg.bicgstab(-defect.col(x), step[std::size_t(x)], 1e-3, 100, on_tick);
+    };
+    if (two_threads) {
+      std::exception_ptr error;
+      std::thread worker([&] {
+        try {
+          solve(2, {});
+        } catch (...) {
+          error = std::current_exception();
+        }
+      });
+      try {
+        solve(0, tick);
+        solve(1, tick);
+      } catch (...) {
+        worker.join();
+        throw;
+      }
+      worker.join();
+      if (error) std::rethrow_exception(error);
+    } else {
+      for (int x = 0; x < 3; ++x) solve(x, tick);
+    }
+    for (int x = 0; x < 3; ++x) {
+      result.linear_iterations += counts[x];
       f.segment(Eigen::Index(std::size_t(x) * n), Eigen::Index(n)) = step[std::size_t(x)];
     }
     g = u + f;

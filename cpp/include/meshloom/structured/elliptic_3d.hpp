@@ -15,7 +15,8 @@
 // Picard iteration with Anderson acceleration: the coefficients are frozen at the current grid and
 // the linear system (one operator for x, y and z) is solved by BiCGSTAB preconditioned with a
 // geometric multigrid V-cycle (Galerkin coarse operators, symmetric Gauss-Seidel smoothing), so a
-// solve costs about O(N) instead of the O(N^2) of a sparse LU in 3-D.
+// solve costs about O(N) instead of the O(N^2) of a sparse LU in 3-D. The x, y, z solves share
+// the operator and run on two threads.
 #include <array>
 #include <cstddef>
 
