@@ -23,6 +23,14 @@ def _cases():
         "O-grid, Hermite TFI: orthogonal at the inner wall, first cell 2e-3"
     yield "pseudo-rectangular", [examples.pseudo_rectangular()], "algebraic map of lecture 3.1, Fig. 3.1.1"
     yield "curved-box", [examples.curved_box(41, 33, 25)], "3-D TFI from six curved faces"
+    from .structured import elliptic_examples as ee
+
+    # Lecture 3.4's exercise domains, smoothed by the elliptic solvers (converged to 1e-8).
+    yield "elliptic-cube", [ee.elliptic_cube()], "3-D Winslow with P, Q, R from the clustered TFI grid"
+    yield "elliptic-cylinder", [ee.elliptic_cylinder()], "3-D Winslow in a cylinder, one block on the wall"
+    yield "elliptic-sphere", [ee.elliptic_sphere()], "3-D Winslow in a sphere, the cube mapped to the ball"
+    yield "elliptic-annulus-2d", [ee.elliptic_annulus_2d()], "2-D Winslow, periodic branch cut"
+    yield "elliptic-annulus-3d", [ee.elliptic_annulus_3d()], "3-D Winslow, cylindrical annulus, periodic cut"
 
 
 def _cfd_cases(folder: Path) -> list[tuple]:
