@@ -12,6 +12,7 @@ void bind_curves(py::module_& m);
 void bind_tfi(py::module_& m);
 void bind_domain_vertex(py::module_& m);
 void bind_hyperbolic(py::module_& m);
+void bind_hyperbolic_3d(py::module_& m);
 void bind_marching_tetrahedra(py::module_& m);
 void bind_region_growing(py::module_& m);
 void bind_boundary_points(py::module_& m);
@@ -44,6 +45,7 @@ PYBIND11_MODULE(_core, m) {
   meshloom::bindings::bind_tfi(structured);
   meshloom::bindings::bind_domain_vertex(structured);
   meshloom::bindings::bind_hyperbolic(structured);
+  meshloom::bindings::bind_hyperbolic_3d(structured);
   auto image = m.def_submodule("image", "Image-to-surface algorithms");
   meshloom::bindings::bind_marching_tetrahedra(image);
   meshloom::bindings::bind_region_growing(image);

@@ -25,6 +25,7 @@ add_library(meshloom SHARED
   src/structured/tfi.cpp
   src/structured/domain_vertex.cpp
   src/structured/hyperbolic.cpp
+  src/structured/hyperbolic_3d.cpp
   src/structured/quality.cpp
   src/structured/airfoil.cpp
   src/structured/successive_layers.cpp

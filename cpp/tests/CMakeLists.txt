@@ -8,6 +8,7 @@ add_executable(meshloom_tests
   test_tfi.cpp
   test_domain_vertex.cpp
   test_hyperbolic.cpp
+  test_hyperbolic_3d.cpp
   test_marching_tetrahedra.cpp
   test_region_growing.cpp
   test_boundary_points.cpp

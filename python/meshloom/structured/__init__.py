@@ -11,6 +11,7 @@ from .domain_vertex import domain_vertex
 from .elliptic import EllipticResult, elliptic
 from .grid import StructuredGrid
 from .hyperbolic import hyperbolic, layer_distances
+from .hyperbolic_3d import hyperbolic_3d
 from .layers import successive_layers
 from .multiblock import BOUNDARY_KINDS, BoundaryPatch, Connection, MultiBlockGrid, face_points, find_connections
 from .quality import GridQuality, MultiBlockQuality, grid_quality, multiblock_quality
@@ -19,7 +20,7 @@ from .tfi import block_faces, grid_sides, tfi, tfi3d
 __all__ = [
     "StructuredGrid", "Curve", "Polyline", "CubicSpline", "ParametricCurve", "discretize", "stretching",
     "tfi", "tfi3d", "block_faces", "grid_sides", "domain_vertex", "algebraic_map", "pseudo_rectangular",
-    "successive_layers", "layer_examples", "hyperbolic", "layer_distances", "elliptic", "EllipticResult",
+    "successive_layers", "layer_examples", "hyperbolic", "layer_distances", "hyperbolic_3d", "elliptic", "EllipticResult",
     "MultiBlockGrid", "Connection", "BoundaryPatch", "BOUNDARY_KINDS", "face_points", "find_connections", "examples",
     "grid_quality", "multiblock_quality", "GridQuality", "MultiBlockQuality",
     "CascadeGrid", "cascade_grid",

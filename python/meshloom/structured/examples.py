@@ -6,6 +6,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from . import hyperbolic_examples as _hyperbolic
 from .algebraic import pseudo_rectangular
 from .curves import ParametricCurve, discretize
 from .grid import StructuredGrid
@@ -99,4 +100,7 @@ ALL = {
     "annulus": annulus,
     "curved-box": curved_box,
     "pseudo-rectangular": pseudo_rectangular,
+    # 3-D hyperbolic marching (hyperbolic_examples.py)
+    "sphere-band": _hyperbolic.sphere_band,
+    "wing": _hyperbolic.wing,
 }

@@ -1,0 +1,162 @@
+import numpy as np
+import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+import meshloom
+from meshloom.structured import StructuredGrid, hyperbolic_3d, layer_distances
+from meshloom.structured import hyperbolic_examples as hx
+
+
+def corner_jacobians(p):
+    """det[E_i, E_j, E_k] at the 8 corners of every hexahedron (edges along increasing index),
+    shape (8, ni-1, nj-1, nk-1)."""
+    out = []
+    for a in (0, 1):
+        for b in (0, 1):
+            for c in (0, 1):
+                def at(x, y, z):
+                    return p[x:p.shape[0] - 1 + x, y:p.shape[1] - 1 + y, z:p.shape[2] - 1 + z]
+                ei = at(1, b, c) - at(0, b, c)
+                ej = at(a, 1, c) - at(a, 0, c)
+                ek = at(a, b, 1) - at(a, b, 0)
+                out.append(np.einsum("...i,...i->...", np.cross(ei, ej), ek))
+    return np.array(out)
+
+
+def wall_angle_deg(p):
+    """Angle between the first grid-line step and the surface normal from centred differences
+    (interior surface points only)."""
+    s = p[:, :, 0]
+    n = np.cross(s[2:, 1:-1] - s[:-2, 1:-1], s[1:-1, 2:] - s[1:-1, :-2])
+    step = p[1:-1, 1:-1, 1] - s[1:-1, 1:-1]
+    cos = np.einsum("...i,...i->...", n, step) / np.linalg.norm(n, axis=-1) / np.linalg.norm(step, axis=-1)
+    return np.degrees(np.arccos(np.clip(cos, -1, 1)))
+
+
+def test_sphere_band_stays_spherical_with_growing_shell_volumes(hex_jacobians):
+    d = layer_distances(33, 1e-3, 1.0)
+    g = hyperbolic_3d(hx.sphere_band_surface(64, 25), d, periodic=(True, False))
+    p = g.points
+    assert isinstance(g, StructuredGrid) and p.shape == (65, 25, 33, 3)
+    assert np.array_equal(p[-1], p[0])  # the periodic seam is closed point for point
+    assert corner_jacobians(p).min() > 0 and hex_jacobians(p).min() > 0
+    r = np.linalg.norm(p, axis=-1)
+    mean = r.mean(axis=(0, 1))
+    assert np.allclose(mean[1:] - 1.0, d, rtol=0.02)  # each layer at its distance
+    assert np.all(np.ptp(r, axis=(0, 1))[1:] < 0.02 * d)  # and spherical
+    # Cell volumes follow the shells: V_k / V_0 = ((1 + d_k+1)^3 - (1 + d_k)^3) / ((1 + d_1)^3 - 1).
+    vol = hex_jacobians(p)[:, 12].mean(axis=0)  # equatorial cells, by longitude symmetry
+    rk = 1.0 + np.concatenate([[0.0], d])
+    shell = rk[1:] ** 3 - rk[:-1] ** 3
+    assert np.allclose(vol / vol[0], shell / shell[0], rtol=0.05)
+    # First layer: the requested height, along the sphere's normal.
+    first = np.linalg.norm(p[:, :, 1] - p[:, :, 0], axis=-1)
+    assert np.allclose(first, 1e-3, rtol=1e-6)
+    radial = np.einsum("...i,...i->...", p[:, :, 1] - p[:, :, 0], p[:, :, 0]) / first
+    assert np.degrees(np.arccos(np.clip(radial.min(), -1, 1))) < 1.0
+
+
+def test_cube_sphere_face_with_free_edges():
+    d = layer_distances(25, 1e-3, 0.5)
+    g = hx.cube_sphere_face(21, 25, 1e-3, 0.5)
+    p = g.points
+    assert p.shape == (21, 21, 25, 3)
+    assert corner_jacobians(p).min() > 0
+    r = np.linalg.norm(p, axis=-1)
+    assert np.all(np.ptp(r, axis=(0, 1))[1:] < 0.05 * d)
+    assert wall_angle_deg(p).max() < 1.0
+
+
+def test_wing_root_stays_on_the_symmetry_plane():
+    g = hx.wing(n=81, nj=11, nk=25, first_cell=1e-4, distance=0.5)
+    p = g.points
+    assert p.shape == (len(hx.wing_surface(81, 11)) + 1, 11, 25, 3)
+    assert np.array_equal(p[-1], p[0])
+    assert np.all(p[:, 0, :, 2] == 0.0)  # the root marches in z = 0
+    assert corner_jacobians(p).min() > 0
+    assert wall_angle_deg(p).max() < 1.0
+    step = np.linalg.norm(p[:, :, 1] - p[:, :, 0], axis=-1)
+    assert np.allclose(step, 1e-4, rtol=1e-3)
+
+
+@settings(max_examples=12)
+@given(a=st.floats(-0.08, 0.08), b=st.floats(-0.08, 0.08), k=st.integers(1, 3))
+def test_bumpy_plate_between_symmetry_planes(a, b, k):
+    x, y = np.meshgrid(np.linspace(0, 1, 17), np.linspace(0, 1, 13), indexing="ij")
+    # Bumps with zero slope across the edges, so that the surface meets the planes at right angles.
+    z = a * np.cos(k * np.pi * x) + b * np.cos(np.pi * x) * np.cos(2 * np.pi * y)
+    d = layer_distances(20, 1e-3, 0.5)
+    p = hyperbolic_3d(np.stack([x, y, z], axis=-1), d,
+                      edges=("constant-x", "constant-x", "constant-y", "constant-y")).points
+    assert corner_jacobians(p).min() > 0
+    assert np.all(p[0, :, :, 0] == 0) and np.all(p[-1, :, :, 0] == 1)
+    assert np.all(p[:, 0, :, 1] == 0) and np.all(p[:, -1, :, 1] == 1)
+    assert wall_angle_deg(p).max() < 1.0
+
+
+def test_progress_and_ctrl_c():
+    seen = []
+    s = hx.sphere_band_surface(16, 9)
+    hyperbolic_3d(s, layer_distances(10, 1e-3, 0.2), periodic=(True, False), progress=lambda f, st_: seen.append(f))
+    assert seen and seen[-1] == 1.0 and seen == sorted(seen)
+
+    def stop(fraction, stage):
+        if fraction > 0.3:
+            raise KeyboardInterrupt
+
+    with pytest.raises(KeyboardInterrupt):
+        hyperbolic_3d(s, layer_distances(30, 1e-3, 0.5), periodic=(True, False), progress=stop)
+
+
+def test_folds_are_meshing_errors():
+    inward = hx.sphere_band_surface(24, 9, 40.0)[:, ::-1]  # r_i x r_j points into the sphere
+    with pytest.raises(meshloom.MeshingError, match="folds at layer"):
+        hyperbolic_3d(inward, layer_distances(30, 0.05, 5.0), periodic=(True, False), dissipation=0,
+                      volume_smoothing=0)
+
+
+def test_bad_input():
+    s = hx.sphere_band_surface(16, 9)
+    d = layer_distances(10, 1e-3, 0.2)
+    with pytest.raises(meshloom.InputError, match="coordinates"):
+        hyperbolic_3d(s[..., :2], d)
+    with pytest.raises(meshloom.InputError, match="dimensions"):
+        hyperbolic_3d(s[0], d)
+    bad = s.copy()
+    bad[3, 4, 1] = np.nan
+    with pytest.raises(meshloom.InputError, match="NaN"):
+        hyperbolic_3d(bad, d, periodic=(True, False))
+    with pytest.raises(meshloom.InputError, match="increase strictly"):
+        hyperbolic_3d(s, [0.1, 0.1, 0.2], periodic=(True, False))
+    with pytest.raises(meshloom.InputError, match="positive"):
+        hyperbolic_3d(s, [-0.1, 0.2], periodic=(True, False))
+    # A band closed at a pole: the polar j-line collapses to a point.
+    pole = hx.sphere_band_surface(16, 9, 90.0)
+    with pytest.raises(meshloom.InputError, match="coincide"):
+        hyperbolic_3d(pole, d, periodic=(True, False))
+    with pytest.raises(meshloom.InputError, match="repeat its first"):
+        hyperbolic_3d(np.concatenate([s, s[:1]]), d, periodic=(True, False))
+    with pytest.raises(meshloom.InputError, match="edge condition"):
+        hyperbolic_3d(s, d, edges=("free", "wall", "free", "free"))
+    with pytest.raises(meshloom.InputError, match="unknown edge"):
+        hyperbolic_3d(s, d, edges={"top": "free"})
+    with pytest.raises(meshloom.InputError, match="plane"):
+        hyperbolic_3d(s, d, edges={"j_min": "constant-x"})  # the j_min edge is a circle
+    with pytest.raises(meshloom.InputError, match="periodic"):
+        hyperbolic_3d(s, d, periodic=(True, False), edges={"i_min": "constant-z"})
+    with pytest.raises(meshloom.InputError, match="periodic"):
+        hyperbolic_3d(s, d, periodic=True)
+
+
+def test_examples_registry_and_cli(tmp_path):
+    from meshloom import io
+    from meshloom.cli import main
+    from meshloom.structured.examples import ALL
+
+    assert ALL["sphere-band"] is hx.sphere_band and ALL["wing"] is hx.wing
+    target = tmp_path / "sphere.x"
+    assert main(["example", "sphere-band", "-o", str(target)]) == 0
+    (block,) = io.read_plot3d(target)
+    assert block.points.shape == (65, 25, 33, 3)
+    assert corner_jacobians(block.points).min() > 0
