@@ -60,30 +60,47 @@ inline M3 inverse(const M3& a) {
   return M3::columns(k * c0, k * c1, k * c2);
 }
 
-// Solves L[k] x[k-1] + D[k] x[k] + U[k] x[k+1] = r[k] for k = 0..n-1 (L[0] and U[n-1] unused);
-// the solution replaces r. Block Thomas algorithm: the systems here are diagonally dominant.
-inline void solve_block_tridiagonal(const std::vector<M3>& L, std::vector<M3> D, const std::vector<M3>& U,
-                                    std::vector<V3>& r) {
-  const std::size_t n = D.size();
-  std::vector<M3> Dinv(n);
-  Dinv[0] = inverse(D[0]);
-  for (std::size_t k = 1; k < n; ++k) {
-    const M3 m = L[k] * Dinv[k - 1];
-    D[k] = D[k] - m * U[k - 1];
-    r[k] = r[k] - m * r[k - 1];
-    Dinv[k] = inverse(D[k]);
+// The block-LU factors of L[k] x[k-1] + D[k] x[k] + U[k] x[k+1] = r[k], k = 0..n-1 (L[0] and
+// U[n-1] unused), kept so that several right-hand sides cost only matrix-vector products. Block
+// Thomas algorithm without pivoting: the systems here are diagonally dominant.
+class BlockTridiagonal {
+public:
+  void factor(const M3* L, const M3* D, const M3* U, std::size_t n) {
+    n_ = n;
+    dinv_.resize(n), m_.resize(n), u_.assign(U, U + n);
+    dinv_[0] = inverse(D[0]);
+    for (std::size_t k = 1; k < n; ++k) {
+      m_[k] = L[k] * dinv_[k - 1];
+      dinv_[k] = inverse(D[k] - m_[k] * U[k - 1]);
+    }
   }
-  r[n - 1] = Dinv[n - 1] * r[n - 1];
-  for (std::size_t k = n - 1; k-- > 0;) r[k] = Dinv[k] * (r[k] - U[k] * r[k + 1]);
+  // Replaces r[0..n) by the solution.
+  void solve(V3* r) const {
+    for (std::size_t k = 1; k < n_; ++k) r[k] = r[k] - m_[k] * r[k - 1];
+    r[n_ - 1] = dinv_[n_ - 1] * r[n_ - 1];
+    for (std::size_t k = n_ - 1; k-- > 0;) r[k] = dinv_[k] * (r[k] - u_[k] * r[k + 1]);
+  }
+
+private:
+  std::size_t n_ = 0;
+  std::vector<M3> dinv_, m_, u_;
+};
+
+inline void solve_block_tridiagonal(const std::vector<M3>& L, const std::vector<M3>& D, const std::vector<M3>& U,
+                                    std::vector<V3>& r) {
+  BlockTridiagonal f;
+  f.factor(L.data(), D.data(), U.data(), D.size());
+  f.solve(r.data());
 }
 
 // The cyclic system: L[0] couples x[0] to x[n-1] and U[n-1] couples x[n-1] to x[0]. The first
-// n-1 unknowns are solved for in terms of x[n-1] (four block-Thomas sweeps), then the last row.
+// n-1 unknowns are solved for in terms of x[n-1] (one factorization, four right-hand sides), then
+// the last row.
 inline void solve_cyclic_block_tridiagonal(const std::vector<M3>& L, const std::vector<M3>& D,
                                            const std::vector<M3>& U, std::vector<V3>& r) {
   const std::size_t n = D.size(), m = n - 1;
-  std::vector<M3> Ls(L.begin(), L.begin() + long(m)), Ds(D.begin(), D.begin() + long(m)),
-      Us(U.begin(), U.begin() + long(m));
+  BlockTridiagonal f;
+  f.factor(L.data(), D.data(), U.data(), m);
   std::vector<V3> p(r.begin(), r.begin() + long(m));
   // Columns of the coupling to x[n-1]: row 0 through L[0], row m-1 through U[m-1].
   std::array<std::vector<V3>, 3> q;
@@ -92,8 +109,8 @@ inline void solve_cyclic_block_tridiagonal(const std::vector<M3>& L, const std::
     q[std::size_t(c)][0] = V3{L[0](0, c), L[0](1, c), L[0](2, c)};
     q[std::size_t(c)][m - 1] = q[std::size_t(c)][m - 1] + V3{U[m - 1](0, c), U[m - 1](1, c), U[m - 1](2, c)};
   }
-  solve_block_tridiagonal(Ls, Ds, Us, p);
-  for (auto& column : q) solve_block_tridiagonal(Ls, Ds, Us, column);
+  f.solve(p.data());
+  for (auto& column : q) f.solve(column.data());
   // x[k] = p[k] - W[k] x[n-1] with W[k] = [q0[k] q1[k] q2[k]].
   auto W = [&](std::size_t k) { return M3::columns(q[0][k], q[1][k], q[2][k]); };
   const M3 S = D[m] - L[m] * W(m - 1) - U[m] * W(0);

@@ -1,11 +1,13 @@
 #include "meshloom/structured/hyperbolic_3d.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <sstream>
 #include <string>
 
 #include "internal/block_tridiagonal_3.hpp"
+#include "internal/parallel.hpp"
 #include "meshloom/errors.hpp"
 
 namespace meshloom::structured {
@@ -183,7 +185,6 @@ void check_inputs(const Grid2& surface, const Hyperbolic3dOptions& o) {
 void solve_line(const Direction& dir, const std::vector<M3>& C, const std::vector<double>& ei, std::vector<V3>& x,
                 std::vector<M3>& L, std::vector<M3>& D, std::vector<M3>& U) {
   const std::size_t n = dir.n;
-  L.resize(n), D.resize(n), U.resize(n);  // the work arrays serve lines of both directions
   for (std::size_t a = 0; a < n; ++a) {
     L[a] = (-0.5) * C[a] - M3::identity(ei[a]);
     D[a] = M3::identity(1.0 + 2.0 * ei[a]);
@@ -269,23 +270,22 @@ Grid3 hyperbolic_3d(const Grid2& surface, const Hyperbolic3dOptions& options) {
     }
 
   // Neighbour averaging over the four neighbours (mirror images at symmetry edges, the point
-  // itself past free edges).
+  // itself past free edges); the neighbour indices are fixed, so they are tabulated once.
+  std::vector<std::array<std::size_t, 4>> around(count);
+  for (std::size_t i = 0; i < ni; ++i)
+    for (std::size_t j = 0; j < nj; ++j)
+      around[patch.index(i, j)] = {patch.step(i, j, 0, -1), patch.step(i, j, 0, 1), patch.step(i, j, 1, -1),
+                                   patch.step(i, j, 1, 1)};
   auto average = [&](std::vector<double>& f, double weight) {
-    for (std::size_t i = 0; i < ni; ++i)
-      for (std::size_t j = 0; j < nj; ++j)
-        smoothed[patch.index(i, j)] =
-            (1 - weight) * f[patch.index(i, j)] +
-            0.25 * weight *
-                (f[patch.step(i, j, 0, -1)] + f[patch.step(i, j, 0, 1)] + f[patch.step(i, j, 1, -1)] +
-                 f[patch.step(i, j, 1, 1)]);
+    for (std::size_t k = 0; k < count; ++k) {
+      const auto& n = around[k];
+      smoothed[k] = (1 - weight) * f[k] + 0.25 * weight * (f[n[0]] + f[n[1]] + f[n[2]] + f[n[3]]);
+    }
     f.swap(smoothed);
   };
 
   Progress progress(options.progress, "hyperbolic marching", layers - 1);
-  std::vector<M3> L(std::max(ni, nj)), D(std::max(ni, nj)), U(std::max(ni, nj));
-  std::vector<M3> cline(std::max(ni, nj));
-  std::vector<double> eline(std::max(ni, nj));
-  std::vector<V3> xline(std::max(ni, nj));
+  const ProgressCallback no_progress;  // the parallel sweeps report nothing; layers do
 
   for (std::size_t l = 0; l + 1 < layers; ++l) {
     if (l > 0) tangents();
@@ -334,37 +334,40 @@ Grid3 hyperbolic_3d(const Grid2& surface, const Hyperbolic3dOptions& options) {
     span_eta_before.swap(span_eta);
 
     // Approximate factorization: (I + C_xi d_xi - e D2_xi) then (I + C_eta d_eta - e D2_eta).
+    // The lines of each sweep are independent: solved in parallel, each in its own work arrays.
     const Direction& di = patch.direction(0);
     const Direction& dj = patch.direction(1);
-    xline.resize(ni);
-    for (std::size_t j = 0; j < nj; ++j) {
-      for (std::size_t i = 0; i < ni; ++i) {
-        const std::size_t k = patch.index(i, j);
-        cline[i] = c_xi[k], eline[i] = ei_xi[k], xline[i] = rhs[k];
-      }
-      solve_line(di, cline, eline, xline, L, D, U);
-      for (std::size_t i = 0; i < ni; ++i) rhs[patch.index(i, j)] = xline[i];
-    }
-    xline.resize(nj);
-    for (std::size_t i = 0; i < ni; ++i) {
-      for (std::size_t j = 0; j < nj; ++j) {
-        const std::size_t k = patch.index(i, j);
-        cline[j] = c_eta[k], eline[j] = ei_eta[k], xline[j] = rhs[k];
-      }
-      solve_line(dj, cline, eline, xline, L, D, U);
-      for (std::size_t j = 0; j < nj; ++j) rhs[patch.index(i, j)] = xline[j];
-    }
+    auto sweep = [&](int d, const std::vector<M3>& c, const std::vector<double>& e) {
+      const Direction& dir = patch.direction(d);
+      const std::size_t lines = d == 0 ? nj : ni;
+      Progress quiet(no_progress, "", lines);
+      internal::parallel_for(lines, [&](std::size_t b) {
+        std::vector<M3> cl(dir.n), L(dir.n), D(dir.n), U(dir.n);
+        std::vector<double> el(dir.n);
+        std::vector<V3> x(dir.n);
+        auto at = [&](std::size_t a) { return d == 0 ? patch.index(a, b) : patch.index(b, a); };
+        for (std::size_t a = 0; a < dir.n; ++a) cl[a] = c[at(a)], el[a] = e[at(a)], x[a] = rhs[at(a)];
+        solve_line(dir, cl, el, x, L, D, U);
+        for (std::size_t a = 0; a < dir.n; ++a) rhs[at(a)] = x[a];
+      }, quiet);
+    };
+    sweep(0, c_xi, ei_xi);
+    sweep(1, c_eta, ei_eta);
 
     // Edge conditions on the final step: a symmetry point stays exactly on its plane; a free edge
-    // point steps along its own normal as far as its inner neighbour (j edges first, then i edges,
-    // so that corners take their i-neighbour's corrected step).
+    // point steps as far as its inner neighbour (j edges first, then i edges, so that corners take
+    // their i-neighbour's corrected step).
     auto fix_edge = [&](std::size_t i, std::size_t j, std::size_t inner, PatchEdge edge) {
       const std::size_t k = patch.index(i, j);
       const int axis = plane_axis(edge);
       if (axis >= 0) {
         set_component(rhs[k], axis, 0.0);
       } else {
-        rhs[k] = (internal::norm(rhs[inner]) / internal::norm(step[k])) * step[k];
+        // Along its own normal at the wall (orthogonal there); parallel to the inner line toward
+        // the outer layers, where the own normal of a strongly curved edge (a wing tip near the
+        // trailing edge) would cross the inner line.
+        const V3 own = (internal::norm(rhs[inner]) / internal::norm(step[k])) * step[k];
+        rhs[k] = (1 - fraction) * own + fraction * rhs[inner];
       }
     };
     if (!dj.periodic)

@@ -41,7 +41,8 @@ def hyperbolic_3d(surface, distances, *, periodic=(False, False), edges="free", 
     periodic: (in i, in j); a periodic direction must not repeat its first line, the grid does.
     edges: condition of each non-periodic edge, as a 4-tuple (i_min, i_max, j_min, j_max), a dict
         with those keys (missing ones are "free") or one string for all: "free" (the edge point
-        steps along its own surface normal as far as its neighbour) or "constant-x", "-y", "-z"
+        steps as far as its inner neighbour: along its own surface normal at the wall, turning
+        to the neighbour's direction at the outer layer) or "constant-x", "-y", "-z"
         (the edge stays on that symmetry plane; its points must lie on one).
     dissipation: Chan-Steger smoothing coefficient, as in ``hyperbolic``.
     volume_smoothing: neighbour-averaging passes of the cell volumes per layer.

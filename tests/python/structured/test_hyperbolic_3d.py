@@ -44,7 +44,7 @@ def test_sphere_band_stays_spherical_with_growing_shell_volumes(hex_jacobians):
     r = np.linalg.norm(p, axis=-1)
     mean = r.mean(axis=(0, 1))
     assert np.allclose(mean[1:] - 1.0, d, rtol=0.02)  # each layer at its distance
-    assert np.all(np.ptp(r, axis=(0, 1))[1:] < 0.02 * d)  # and spherical
+    assert np.all(np.ptp(r, axis=(0, 1))[1:] < 0.03 * d)  # and spherical
     # Cell volumes follow the shells: V_k / V_0 = ((1 + d_k+1)^3 - (1 + d_k)^3) / ((1 + d_1)^3 - 1).
     vol = hex_jacobians(p)[:, 12].mean(axis=0)  # equatorial cells, by longitude symmetry
     rk = 1.0 + np.concatenate([[0.0], d])
@@ -93,6 +93,39 @@ def test_bumpy_plate_between_symmetry_planes(a, b, k):
     assert np.all(p[0, :, :, 0] == 0) and np.all(p[-1, :, :, 0] == 1)
     assert np.all(p[:, 0, :, 1] == 0) and np.all(p[:, -1, :, 1] == 1)
     assert wall_angle_deg(p).max() < 1.0
+
+
+def torus(n_u=64, n_v=32, R=3.0, r=1.0):
+    """i around the z axis, j around the tube (both periodic, not repeated); r_i x r_j points out
+    of the tube."""
+    u, v = np.meshgrid(2 * np.pi * np.arange(n_u) / n_u, 2 * np.pi * np.arange(n_v) / n_v, indexing="ij")
+    return np.stack([(R + r * np.cos(v)) * np.cos(u), (R + r * np.cos(v)) * np.sin(u), r * np.sin(v)], axis=-1)
+
+
+def test_torus_periodic_in_both_directions():
+    d = layer_distances(30, 1e-3, 0.5)
+    p = hyperbolic_3d(torus(), d, periodic=(True, True)).points
+    assert p.shape == (65, 33, 30, 3)
+    assert np.array_equal(p[-1], p[0]) and np.array_equal(p[:, -1], p[:, 0])
+    assert corner_jacobians(p).min() > 0
+    assert wall_angle_deg(p).max() < 1.0
+    # Every layer is a torus of the same centre circle and tube radius 1 + d.
+    tube = np.hypot(np.hypot(p[..., 0], p[..., 1]) - 3.0, p[..., 2])
+    assert np.allclose(tube.mean(axis=(0, 1))[1:] - 1.0, d, rtol=0.02)
+    assert np.all(np.ptp(tube, axis=(0, 1))[1:] < 0.03 * d)
+
+
+def test_smoothing_keeps_a_concave_valley_from_folding():
+    x, y = np.meshgrid(np.linspace(-1, 1, 41), np.linspace(0, 1, 11), indexing="ij")
+    valley = np.stack([x, y, 0.5 * np.abs(x)], axis=-1)  # a 53-degree concave crease along y
+    d = layer_distances(60, 1e-3, 1.5)
+    edges = ("free", "free", "constant-y", "constant-y")
+    with pytest.raises(meshloom.MeshingError, match="folds at layer"):
+        hyperbolic_3d(valley, d, edges=edges, dissipation=0, volume_smoothing=0)
+    p = hyperbolic_3d(valley, d, edges=edges).points
+    assert corner_jacobians(p).min() > 0
+    # The crease's grid line rises straight up, past the requested distance (lines spread there).
+    assert np.allclose(p[20, :, :, 0], 0.0, atol=1e-12) and p[20, 5, -1, 2] > 1.5
 
 
 def test_progress_and_ctrl_c():

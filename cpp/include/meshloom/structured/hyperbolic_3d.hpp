@@ -14,8 +14,9 @@
 // The grid marches along r_xi x r_eta (right-handed (i, j, k)): for the outside of a closed body,
 // order the surface so that this normal points away from it.
 //
-// Edges of the patch that are not periodic are Free (the edge point steps along its own surface
-// normal by its neighbour's distance) or lie on a symmetry plane x, y or z = const (the point
+// Edges of the patch that are not periodic are Free (the edge point steps as far as its inner
+// neighbour, along its own surface normal at the wall, turning linearly with the layer index to
+// the inner neighbour's direction at the outer layer) or lie on a symmetry plane x, y or z = const (the point
 // marches in the plane; its off-plane neighbour is the mirror image of the inner one). Collapsed
 // edges (poles) are not supported: a zero surface normal is an InputError. A sphere is marched as a
 // periodic latitude band or as a cube-sphere face with free or symmetry edges.
@@ -28,7 +29,7 @@ namespace meshloom::structured {
 
 // What a non-periodic edge of the surface patch does while marching.
 enum class PatchEdge {
-  Free,       // step along its own normal, as far as the neighbouring line
+  Free,       // as far as the inner line: along its own normal at the wall, then parallel to it
   ConstantX,  // stay on the plane x = const (a symmetry plane)
   ConstantY,
   ConstantZ,
