@@ -351,8 +351,13 @@ Grid3 hyperbolic_3d(const Grid2& surface, const Hyperbolic3dOptions& options) {
         for (std::size_t a = 0; a < dir.n; ++a) rhs[at(a)] = x[a];
       }, quiet);
     };
-    sweep(0, c_xi, ei_xi);
-    sweep(1, c_eta, ei_eta);
+    // The first layer is the local solution itself: exactly orthogonal and exactly the requested
+    // height (no smoothing there either). The coupling would tilt it at corners such as a blunt
+    // trailing edge's base, by 1.5 degrees on the wing example.
+    if (l > 0) {
+      sweep(0, c_xi, ei_xi);
+      sweep(1, c_eta, ei_eta);
+    }
 
     // Edge conditions on the final step: a symmetry point stays exactly on its plane; a free edge
     // point steps as far as its inner neighbour (j edges first, then i edges, so that corners take

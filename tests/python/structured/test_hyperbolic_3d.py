@@ -65,7 +65,7 @@ def test_cube_sphere_face_with_free_edges():
     assert corner_jacobians(p).min() > 0
     r = np.linalg.norm(p, axis=-1)
     assert np.all(np.ptp(r, axis=(0, 1))[1:] < 0.05 * d)
-    assert wall_angle_deg(p).max() < 1.0
+    assert wall_angle_deg(p).max() < 0.01
 
 
 def test_wing_root_stays_on_the_symmetry_plane():
@@ -75,7 +75,7 @@ def test_wing_root_stays_on_the_symmetry_plane():
     assert np.array_equal(p[-1], p[0])
     assert np.all(p[:, 0, :, 2] == 0.0)  # the root marches in z = 0
     assert corner_jacobians(p).min() > 0
-    assert wall_angle_deg(p).max() < 1.0
+    assert wall_angle_deg(p).max() < 0.01
     step = np.linalg.norm(p[:, :, 1] - p[:, :, 0], axis=-1)
     assert np.allclose(step, 1e-4, rtol=1e-3)
 
@@ -92,7 +92,7 @@ def test_bumpy_plate_between_symmetry_planes(a, b, k):
     assert corner_jacobians(p).min() > 0
     assert np.all(p[0, :, :, 0] == 0) and np.all(p[-1, :, :, 0] == 1)
     assert np.all(p[:, 0, :, 1] == 0) and np.all(p[:, -1, :, 1] == 1)
-    assert wall_angle_deg(p).max() < 1.0
+    assert wall_angle_deg(p).max() < 0.01
 
 
 def torus(n_u=64, n_v=32, R=3.0, r=1.0):
@@ -108,7 +108,7 @@ def test_torus_periodic_in_both_directions():
     assert p.shape == (65, 33, 30, 3)
     assert np.array_equal(p[-1], p[0]) and np.array_equal(p[:, -1], p[:, 0])
     assert corner_jacobians(p).min() > 0
-    assert wall_angle_deg(p).max() < 1.0
+    assert wall_angle_deg(p).max() < 0.01
     # Every layer is a torus of the same centre circle and tube radius 1 + d.
     tube = np.hypot(np.hypot(p[..., 0], p[..., 1]) - 3.0, p[..., 2])
     assert np.allclose(tube.mean(axis=(0, 1))[1:] - 1.0, d, rtol=0.02)

@@ -9,7 +9,8 @@
 // solved by approximate factorization: a 3x3 block-tridiagonal sweep along xi, then one along eta
 // (cyclic where the patch is periodic). Explicit and implicit second-difference smoothing with the
 // grid-convergence sensor, volume smoothing and distance targeting follow the 2-D solver
-// (hyperbolic.hpp).
+// (hyperbolic.hpp). The first layer is the local solution s itself: orthogonal to the surface and
+// exactly distances[0] from it.
 //
 // The grid marches along r_xi x r_eta (right-handed (i, j, k)): for the outside of a closed body,
 // order the surface so that this normal points away from it.
