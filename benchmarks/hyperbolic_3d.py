@@ -60,7 +60,7 @@ def run() -> list[str]:
         first = np.linalg.norm(p[1, 1, 1] - p[1, 1, 0])
         folded, angle, height = _quality(p, first)
         npts = int(np.prod(p.shape[:-1]))
-        lines.append(f"| {label} | {npts:,} | {t:.3f} | {npts / t:,.0f} | {folded} | {angle:.3f} | {height:.1e} |")
+        lines.append(f"| {label} | {npts:,} | {t:.3f} | {npts / t:,.0f} | {folded} | {angle:.1e} | {height:.1e} |")
     foil = naca("0012")
     t2, _ = best_of(lambda: airfoil_grid(foil, "C", ni=350, nj=100, first_cell=1.04e-5, farfield=15.0,
                                          method="hyperbolic"))
