@@ -26,6 +26,10 @@ def _cases():
     from .structured import elliptic_examples as ee
 
     # Lecture 3.4's exercise domains, smoothed by the elliptic solvers (converged to 1e-8).
+    from .structured import hyperbolic_examples as hx
+
+    yield "sphere-band", [hx.sphere_band()], "3-D hyperbolic marching from a periodic latitude band of a sphere"
+    yield "wing", [hx.wing()], "3-D hyperbolic marching: tapered swept NACA 0012, symmetry plane at the root"
     yield "elliptic-cube", [ee.elliptic_cube()], "3-D Winslow with P, Q, R from the clustered TFI grid"
     yield "elliptic-cylinder", [ee.elliptic_cylinder()], "3-D Winslow in a cylinder, one block on the wall"
     yield "elliptic-sphere", [ee.elliptic_sphere()], "3-D Winslow in a sphere, the cube mapped to the ball"
