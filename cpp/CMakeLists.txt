@@ -31,6 +31,10 @@ add_library(meshloom SHARED
   src/image/marching_tetrahedra.cpp
   src/image/region_growing.cpp
   src/image/boundary_points.cpp
+  src/image/voxel_box.cpp
+  src/image/topology.cpp
+  src/image/skeleton.cpp
+  src/image/loop_removal.cpp
   src/structured/elliptic.cpp
 )
 add_library(meshloom::meshloom ALIAS meshloom)
