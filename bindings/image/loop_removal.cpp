@@ -111,6 +111,7 @@ void bind_loop_removal(py::module_& m) {
       d["cut_normal"] = py::make_tuple(c.cut_normal[0], c.cut_normal[1], c.cut_normal[2]);
       d["cut_voxels"] = c.cut_voxels;
       d["cut_area_mm2"] = c.cut_area_mm2;
+      d["neck_ratio"] = c.neck_ratio;
       d["ostium_distance_mm"] = c.ostium_distance_mm;
       loops.append(d);
     }

@@ -34,7 +34,9 @@ struct SkeletonGraph {
 };
 
 struct Slab {
-  std::vector<std::size_t> voxels;  // the cross-section
+  std::vector<std::size_t> voxels;  // the cross-section (empty when capped or holding a seed)
+  std::size_t count = 0;            // its voxels (a lower bound when capped)
+  bool capped = false, seed = false;
   Vec normal{0, 0, 0};
   double thickness = 0;
 };
@@ -154,9 +156,11 @@ public:
         const std::size_t r = list[head] + nb_.offset[n];
         if (part_[r] && !mark_[r] && in_slab(r)) mark_[r] = 1, list.push_back(r);
       }
-    const bool seed = std::any_of(seeds_.begin(), seeds_.end(), [&](std::size_t q) { return mark_[q] != 0; });
+    slab.seed = std::any_of(seeds_.begin(), seeds_.end(), [&](std::size_t q) { return mark_[q] != 0; });
     for (std::size_t q : list) mark_[q] = 0;
-    if (list.size() > cap || seed) list.clear();
+    slab.count = list.size();
+    slab.capped = list.size() > cap;
+    if (slab.capped || slab.seed) list.clear();
     return slab;
   }
 
@@ -167,40 +171,66 @@ public:
   // The test cuts along a loop and the chosen one (see loop_removal.hpp).
   LoopCut choose_cut(const SkeletonGraph& g, const std::vector<std::uint32_t>& loop, Slab& chosen,
                      Progress& progress, std::size_t& done) {
+    constexpr double inf = std::numeric_limits<double>::infinity();
     const std::size_t n = loop.size();
-    const std::size_t w = std::max<std::size_t>(1, std::min<std::size_t>(3, n / 4));
-    // Per test cut: the cross-section's area in voxel volumes per mm of slab (count / thickness).
-    std::vector<double> area(n, std::numeric_limits<double>::infinity());
+    const std::size_t widest = std::max<std::size_t>(1, std::min<std::size_t>(4, n / 4));
+    // Per test cut: the cross-section's area in voxel volumes per mm of slab (count / thickness),
+    // a lower bound where the count was capped; `usable`: exact and free of seeds.
+    std::vector<double> area(n, inf), thickness(n, 1);
+    std::vector<char> usable(n, 0);
     std::vector<Vec> normal(n);
-    std::size_t best = std::numeric_limits<std::size_t>::max();  // smallest voxel count so far
-    double smallest = std::numeric_limits<double>::infinity(), smallest_thickness = 1;
+    std::size_t best = std::numeric_limits<std::size_t>::max();  // fewest voxels so far
     for (std::size_t t = 0; t < n; ++t) {
-      const Vec a = position(g.voxel[loop[(t + n - w) % n]]), b = position(g.voxel[loop[(t + w) % n]]);
-      Vec d{b[0] - a[0], b[1] - a[1], b[2] - a[2]};
-      const double len = std::sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
-      if (len == 0) continue;  // cannot happen on a simple cycle longer than 2 w; skip if it does
-      for (auto& c : d) c /= len;
-      normal[t] = d;
-      // Slab thickness varies at most 3x with the direction (between the smallest spacing and the
-      // sum of all three), so cross-sections of over 8x the fewest voxels so far can never be
-      // chosen: stop counting them there.
-      const std::size_t cap = best == std::numeric_limits<std::size_t>::max() ? part_.size() : std::max<std::size_t>(64, 8 * best);
-      const Slab slab = cross_section(g.voxel[loop[t]], d, cap);
-      if (!slab.voxels.empty()) {
-        best = std::min(best, slab.voxels.size());
-        area[t] = double(slab.voxels.size()) / slab.thickness;
-        if (area[t] < smallest) smallest = area[t], smallest_thickness = slab.thickness;
+      // The skeleton direction from the voxels w steps behind and ahead, for w = 1 .. 4: where the
+      // skeleton turns sharply (a contact between two crossing vessels is short) the directions
+      // differ, and the test cut keeps the smallest of their cross-sections.
+      for (std::size_t w = 1; w <= widest; ++w) {
+        const Vec a = position(g.voxel[loop[(t + n - w) % n]]), b = position(g.voxel[loop[(t + w) % n]]);
+        Vec d{b[0] - a[0], b[1] - a[1], b[2] - a[2]};
+        const double len = std::sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
+        if (len == 0) continue;  // cannot happen on a simple cycle longer than 2 w; skip if it does
+        for (auto& c : d) c /= len;
+        if (w > 1 && d == normal[t]) continue;
+        // Slab thickness varies at most 3x with the direction (between the smallest spacing and
+        // the sum of all three): past 16x the fewest voxels so far a count cannot matter.
+        const std::size_t cap =
+            best == std::numeric_limits<std::size_t>::max() ? part_.size() : std::max<std::size_t>(256, 16 * best);
+        const Slab slab = cross_section(g.voxel[loop[t]], d, cap);
+        const double a_t = double(slab.count) / slab.thickness;
+        const bool ok = !slab.capped && !slab.seed;
+        if (ok) best = std::min(best, slab.count);
+        if ((ok && (!usable[t] || a_t < area[t])) || (!usable[t] && a_t < area[t]))
+          area[t] = a_t, normal[t] = d, thickness[t] = slab.thickness, usable[t] = ok;
       }
       progress.update(++done);
     }
-    if (!std::isfinite(smallest))
+    // The score: the area times how much narrower the section is than the loop on both sides
+    // (the smaller of the widest sections within `reach` steps behind and ahead). A uniform tube
+    // scores its area; a neck between wider parts, like the contact of two vessels that pass
+    // close, scores less than a tube of the same area.
+    const std::size_t reach = std::max<std::size_t>(1, std::min<std::size_t>(4, n / 4));
+    std::vector<double> score(n, inf), neck(n, 1);
+    double lowest = inf, lowest_thickness = 1;
+    for (std::size_t t = 0; t < n; ++t) {
+      if (!usable[t]) continue;
+      double behind = 0, ahead = 0;
+      for (std::size_t s = 1; s <= reach; ++s) {
+        const double p = area[(t + n - s) % n], q = area[(t + s) % n];
+        if (std::isfinite(p)) behind = std::max(behind, p);
+        if (std::isfinite(q)) ahead = std::max(ahead, q);
+      }
+      neck[t] = area[t] / std::max(area[t], std::min(behind, ahead));
+      score[t] = area[t] * neck[t];
+      if (score[t] < lowest) lowest = score[t], lowest_thickness = thickness[t];
+    }
+    if (!std::isfinite(lowest))
       throw MeshingError("loop removal: no cross-section could be taken along a loop of " + std::to_string(n) +
                          " skeleton voxels (each holds a seed)");
     // Equal within 20 % or two voxels: then the farthest from the ostium.
-    const double limit = std::max(1.2 * smallest, smallest + 2 / smallest_thickness);
+    const double limit = std::max(1.2 * lowest, lowest + 2 / lowest_thickness);
     std::size_t pick = n;
     for (std::size_t t = 0; t < n; ++t)
-      if (area[t] <= limit && (pick == n || g.distance[loop[t]] > g.distance[loop[pick]])) pick = t;
+      if (score[t] <= limit && (pick == n || g.distance[loop[t]] > g.distance[loop[pick]])) pick = t;
     chosen = cross_section(g.voxel[loop[pick]], normal[pick], part_.size());
     LoopCut cut;
     cut.skeleton_voxels = n;
@@ -212,6 +242,7 @@ public:
     cut.cut_normal = normal[pick];
     cut.cut_voxels = chosen.voxels.size();
     cut.cut_area_mm2 = area_mm2(chosen);
+    cut.neck_ratio = neck[pick];
     cut.ostium_distance_mm = g.distance[loop[pick]];
     return cut;
   }

@@ -10,19 +10,25 @@ exact ground truth.
     connected_threshold(volume, seeds, lower, upper, seeds_in="physical") -> Volume (uint8 mask)
     estimate_thresholds(volume, seeds, radius_mm=5.0) -> (lower, upper)
     boundary_points(volume, sigma_mm=None, threshold=None) -> BoundaryPoints(points, normals, magnitude)
+    remove_loops(mask, seeds, keep_rings=False) -> LoopRemoval(mask, loops, skeleton, report())
+    skeletonize(mask) -> skeleton   mask_topology(mask) -> MaskTopology(components, loops, cavities)
 """
 from __future__ import annotations
 
 from .boundary import BoundaryPoints, boundary_points, image_gradient
 from .isosurface import marching_tetrahedra
+from .loops import LoopRecord, LoopRemoval, remove_loops
 from .io import VOLUME_EXTENSIONS, read_dicom_series, read_volume, volume_format, write_volume
 from .phantom import (KINDS, Phantom, PhantomTruth, make_phantom, phantom_geometry, read_truth, render_phantom,
                       truth_path, write_truth)
 from .segment import connected_threshold, estimate_thresholds, remove_diagonal_contacts
+from .skeleton import skeletonize
+from .topology import MaskTopology, mask_topology
 from .volume import Volume
 
 __all__ = ["Volume", "read_volume", "write_volume", "read_dicom_series", "volume_format", "VOLUME_EXTENSIONS",
            "Phantom", "PhantomTruth", "make_phantom", "phantom_geometry", "render_phantom", "read_truth",
            "write_truth", "truth_path", "KINDS", "marching_tetrahedra",
            "connected_threshold", "estimate_thresholds", "remove_diagonal_contacts", "BoundaryPoints",
-           "boundary_points", "image_gradient"]
+           "boundary_points", "image_gradient",
+           "remove_loops", "LoopRemoval", "LoopRecord", "skeletonize", "mask_topology", "MaskTopology"]

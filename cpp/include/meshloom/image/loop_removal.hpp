@@ -49,6 +49,7 @@ struct LoopCut {
   std::array<double, 3> cut_normal{0, 0, 0};  // unit skeleton direction there, in mm (i, j, k axes)
   std::size_t cut_voxels = 0;       // voxels of the cross-section (removed unless kept)
   double cut_area_mm2 = 0;          // cross-section area: its voxels' volume / the slab thickness
+  double neck_ratio = 1;            // that area / the wider sections on both sides of it (<= 1)
   double ostium_distance_mm = 0;    // along the skeleton from the ostium to the cut voxel
 };
 
