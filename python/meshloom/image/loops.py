@@ -12,11 +12,16 @@ the mask becomes a tree, whose Marching Tetrahedra surface is one closed surface
 3. for every skeleton voxel of a loop make a test cut: the mask's cross-section through it,
    perpendicular to the local skeleton direction (a slab one voxel-extent thick, so that no path
    through faces, edges or corners jumps it);
-4. cut where the cross-section is smallest and the path from the ostium longest. The score is
-   lexicographic: the smallest cross-sectional area first (every test cut within 20 % or two
-   voxels of the smallest counts as equally small, which absorbs digitisation noise), then the
-   longest distance from the ostium along the skeleton. A false contact is narrow, and both search
-   fronts reach it last, so it lies far along the paths; a cut near the ostium would sever a trunk;
+4. cut where the cross-section is smallest and the path from the ostium longest, in that order.
+   The score is the section's area times its *neck ratio*: the area over the smaller of the
+   widest sections within 4 skeleton steps behind and ahead (at most 1). A uniform tube scores
+   its area; a neck between wider parts scores less. This matters: when two vessels pass closer
+   than a voxel, blur and partial volume fill a contact patch about as large as a vessel's own
+   section, but only a few voxels long between two much wider parts. Every test cut within 20 %
+   (or two voxels) of the lowest score counts as equal (digitisation noise), and among those the
+   one farthest from the ostium along the skeleton wins: both search fronts reach a false contact
+   last, while a cut near the ostium would sever a trunk. A ring of uniform section is therefore
+   cut opposite the ostium;
 5. clean up: the region-growing post-check (no edge or corner contact that Marching Tetrahedra
    would join across the cut), keep the seeds' components, fill cavities, and count the loops
    again by Euler characteristic; repeat from 1 while loops remain (loops sharing skeleton voxels

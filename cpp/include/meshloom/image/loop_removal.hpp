@@ -9,14 +9,18 @@
 // For each loop, every skeleton voxel on it gets a test cut: the mask's cross-section through that
 // voxel perpendicular to the local skeleton direction (the mask voxels connected to it within a
 // slab as thick as a voxel's extent along that direction, so that no path through faces, edges or
-// corners jumps the slab). The loop is cut at the smallest cross-section (any within 20 % or two
-// voxels of the smallest count as equal, which absorbs the digitisation noise of the counts) and,
-// among those, at the voxel farthest from the ostium along the skeleton: the false contact
-// of two vessels is narrow and, since both search fronts reach it last, far along the paths,
-// while a cut near the ostium would sever a trunk. The cross-section voxels are removed; then the
-// clean-up: the region-growing post-check (remove_diagonal_contacts) so that Marching Tetrahedra
-// cannot bridge the cut, only the seeds' components kept, cavities filled, and the loops counted
-// again by Euler characteristic (topology.hpp). Rounds repeat until no loop is left but the
+// corners jumps the slab; the direction from the skeleton voxels 1 to 4 steps behind and ahead,
+// keeping the smallest section). The loop is cut where the cross-section is smallest and the path
+// from the ostium longest, in that order: the score is the section's area times its neck ratio
+// (the area over the smaller of the widest sections within 4 steps behind and ahead, at most 1),
+// so that a neck between wider parts, such as the blurred contact of two vessels that pass closer
+// than a voxel, counts as narrower than a uniform tube of the same area; every test cut within
+// 20 % (or two voxels) of the lowest score counts as equal, which absorbs the digitisation noise,
+// and among those the farthest from the ostium along the skeleton wins: both search fronts reach
+// a false contact last, while a cut near the ostium would sever a trunk. The cross-section voxels
+// are removed; then the clean-up: the region-growing post-check (remove_diagonal_contacts) so that
+// Marching Tetrahedra cannot bridge the cut, only the seeds' components kept, cavities filled, and
+// the loops counted again by Euler characteristic (topology.hpp). Rounds repeat until no loop is left but the
 // rings the caller keeps.
 #include <array>
 #include <cstddef>
