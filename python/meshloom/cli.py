@@ -217,9 +217,28 @@ def cmd_segment(args) -> int:
     mask = connected_threshold(volume, seeds, lower, upper, seeds_in=seeds_in, progress=None)
     out = Path(args.output)
     out.parent.mkdir(parents=True, exist_ok=True)
+    loops = None
+    if args.remove_loops or args.keep_rings or args.keep_ring:
+        from .image.loops import remove_loops
+
+        if not args.remove_loops:
+            raise InputError("--keep-rings and --keep-ring go with --remove-loops")
+        keep = True if args.keep_rings else (args.keep_ring or False)
+        loops = remove_loops(mask, seeds, seeds_in=seeds_in, keep_rings=keep, progress=None)
+        mask = loops.mask
     write_volume(out, mask)
     count = int(mask.data.sum())
     print(f"wrote {out}: {count} voxels, {count * float(np.prod(volume.spacing)):.1f} mm^3")
+    if loops is not None:
+        from .image.io import volume_format
+        from .io._common import atomic_write
+
+        report = out.with_name(out.name[: -len(volume_format(out))] + ".loops.json")
+        with atomic_write(report, binary=False) as fh:
+            json.dump(loops.report(), fh, indent=2)
+            fh.write("\n")
+        print(loops)
+        print(f"wrote {report}")
     return 0
 
 
@@ -410,6 +429,14 @@ def build_parser() -> argparse.ArgumentParser:
                    help="mm: neighbourhood of the seeds used to estimate the threshold [5]")
     p.add_argument("-o", "--output", required=True,
                    help="mask file (.nii.gz, .nii, .nrrd, .nhdr, .mha, .mhd, .vti, .npy, .npz)")
+    p.add_argument("--remove-loops", action="store_true",
+                   help="cut the mask's loops (false contacts between vessels) so that it is a tree of genus 0; "
+                        "writes the loop report as <mask>.loops.json beside the mask")
+    p.add_argument("--keep-rings", action="store_true",
+                   help="with --remove-loops: keep every loop (report them, cut none)")
+    p.add_argument("--keep-ring", nargs=3, type=float, action="append", metavar=("X", "Y", "Z"),
+                   help="with --remove-loops: keep the loop passing nearest this point (mm, or voxel indices "
+                        "with --seed-voxel; repeat for several rings)")
     p.set_defaults(func=cmd_segment)
 
     p = sub.add_parser("volume-info", help="print the geometry and value range of a volume image",
