@@ -131,12 +131,14 @@ public:
   }
 
   // The cross-section through box voxel s perpendicular to `normal` (unit, mm): the object voxels
-  // 26-connected to s within the slab |(x - x_s) . normal| <= thickness / 2, thickness = the
+  // face-connected to s within the slab |(x - x_s) . normal| <= thickness / 2, thickness = the
   // voxel's extent along the normal (sum |n_a| spacing_a). A step between 26-neighbours moves at
-  // most that far along the normal, so no object path crosses the slab without entering it.
-  // Gives up (returns an empty list) past `cap` voxels or when the cross-section holds a seed:
-  // the ostium is never cut off.
-  Slab cross_section(std::size_t s, const Vec& normal, std::size_t cap) {
+  // most that far along the normal, so no object path crosses the slab without entering it. Face
+  // connectivity, the object's own, keeps a vessel that only grazes this one by an edge or corner
+  // out of its section. With `rim`, the slab's object voxels touching the section by an edge or
+  // corner join it (for the cut itself: no path can slip past its border). Gives up (an empty
+  // list) past `cap` voxels or when the section holds a seed: the ostium is never cut off.
+  Slab cross_section(std::size_t s, const Vec& normal, std::size_t cap, bool rim = false) {
     Slab slab;
     slab.normal = normal;
     for (int a = 0; a < 3; ++a) slab.thickness += std::abs(normal[a]) * spacing_[a];
@@ -152,20 +154,22 @@ public:
     list.push_back(s);
     mark_[s] = 1;
     for (std::size_t head = 0; head < list.size() && list.size() <= cap; ++head)
-      for (int n = 0; n < 27; ++n) {
-        const std::size_t r = list[head] + nb_.offset[n];
+      for (int f : {4, 10, 12, 14, 16, 22}) {
+        const std::size_t r = list[head] + nb_.offset[f];
         if (part_[r] && !mark_[r] && in_slab(r)) mark_[r] = 1, list.push_back(r);
       }
+    if (rim)
+      for (std::size_t head = 0, end = list.size(); head < end; ++head)
+        for (int n = 0; n < 27; ++n) {
+          const std::size_t r = list[head] + nb_.offset[n];
+          if (part_[r] && !mark_[r] && in_slab(r)) mark_[r] = 1, list.push_back(r);
+        }
     slab.seed = std::any_of(seeds_.begin(), seeds_.end(), [&](std::size_t q) { return mark_[q] != 0; });
     for (std::size_t q : list) mark_[q] = 0;
     slab.count = list.size();
     slab.capped = list.size() > cap;
     if (slab.capped || slab.seed) list.clear();
     return slab;
-  }
-
-  double area_mm2(const Slab& slab) const {
-    return double(slab.voxels.size()) * spacing_[0] * spacing_[1] * spacing_[2] / slab.thickness;
   }
 
   // The test cuts along a loop and the chosen one (see loop_removal.hpp).
@@ -177,19 +181,24 @@ public:
     // Per test cut: the cross-section's area in voxel volumes per mm of slab (count / thickness),
     // a lower bound where the count was capped; `usable`: exact and free of seeds.
     std::vector<double> area(n, inf), thickness(n, 1);
-    std::vector<char> usable(n, 0);
+    std::vector<char> usable(n, 0), straight(n, 0);
     std::vector<Vec> normal(n);
     std::size_t best = std::numeric_limits<std::size_t>::max();  // fewest voxels so far
     for (std::size_t t = 0; t < n; ++t) {
       // The skeleton direction from the voxels w steps behind and ahead, for w = 1 .. 4: where the
       // skeleton turns sharply (a contact between two crossing vessels is short) the directions
       // differ, and the test cut keeps the smallest of their cross-sections.
+      Vec first{0, 0, 0};
       for (std::size_t w = 1; w <= widest; ++w) {
         const Vec a = position(g.voxel[loop[(t + n - w) % n]]), b = position(g.voxel[loop[(t + w) % n]]);
         Vec d{b[0] - a[0], b[1] - a[1], b[2] - a[2]};
         const double len = std::sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
         if (len == 0) continue;  // cannot happen on a simple cycle longer than 2 w; skip if it does
         for (auto& c : d) c /= len;
+        if (w == 1) first = d;
+        // Straight where the nearest and the widest window agree within 35 degrees; at a corner
+        // (where a contact's skeleton meets a vessel's) the section is ill-defined.
+        if (w == widest) straight[t] = first[0] * d[0] + first[1] * d[1] + first[2] * d[2] >= std::cos(35.0 * M_PI / 180);
         if (w > 1 && d == normal[t]) continue;
         // Slab thickness varies at most 3x with the direction (between the smallest spacing and
         // the sum of all three): past 16x the fewest voxels so far a count cannot matter.
@@ -204,15 +213,19 @@ public:
       }
       progress.update(++done);
     }
-    // The score: the area times how much narrower the section is than the loop on both sides
-    // (the smaller of the widest sections within `reach` steps behind and ahead). A uniform tube
-    // scores its area; a neck between wider parts, like the contact of two vessels that pass
-    // close, scores less than a tube of the same area.
-    const std::size_t reach = std::max<std::size_t>(1, std::min<std::size_t>(4, n / 4));
+    // The score: the area times the square of the neck ratio, how much narrower the section is
+    // than the loop on both sides (the smaller of the widest sections within `reach` steps behind
+    // and ahead). A uniform tube scores its area; a neck between wider parts, like the contact of
+    // two vessels that pass close, scores far less: its patch can be larger than a vessel's own
+    // section, but the sections one or two voxels on either side of it are several times larger.
+    const std::size_t reach = std::max<std::size_t>(1, std::min<std::size_t>(2, n / 4));
     std::vector<double> score(n, inf), neck(n, 1);
     double lowest = inf, lowest_thickness = 1;
+    // Corners compete only when the loop has no straight, usable test cut at all.
+    bool any_straight = false;
+    for (std::size_t t = 0; t < n; ++t) any_straight = any_straight || (usable[t] && straight[t]);
     for (std::size_t t = 0; t < n; ++t) {
-      if (!usable[t]) continue;
+      if (!usable[t] || (any_straight && !straight[t])) continue;
       double behind = 0, ahead = 0;
       for (std::size_t s = 1; s <= reach; ++s) {
         const double p = area[(t + n - s) % n], q = area[(t + s) % n];
@@ -220,7 +233,7 @@ public:
         if (std::isfinite(q)) ahead = std::max(ahead, q);
       }
       neck[t] = area[t] / std::max(area[t], std::min(behind, ahead));
-      score[t] = area[t] * neck[t];
+      score[t] = area[t] * neck[t] * neck[t];
       if (score[t] < lowest) lowest = score[t], lowest_thickness = thickness[t];
     }
     if (!std::isfinite(lowest))
@@ -231,7 +244,8 @@ public:
     std::size_t pick = n;
     for (std::size_t t = 0; t < n; ++t)
       if (score[t] <= limit && (pick == n || g.distance[loop[t]] > g.distance[loop[pick]])) pick = t;
-    chosen = cross_section(g.voxel[loop[pick]], normal[pick], part_.size());
+    chosen = cross_section(g.voxel[loop[pick]], normal[pick], part_.size(), true);
+    if (chosen.voxels.empty()) chosen = cross_section(g.voxel[loop[pick]], normal[pick], part_.size());  // a seed on the rim
     LoopCut cut;
     cut.skeleton_voxels = n;
     for (std::size_t t = 0; t < n; ++t) {
@@ -241,7 +255,7 @@ public:
     cut.cut_voxel = box_.volume_voxel(g.voxel[loop[pick]]);
     cut.cut_normal = normal[pick];
     cut.cut_voxels = chosen.voxels.size();
-    cut.cut_area_mm2 = area_mm2(chosen);
+    cut.cut_area_mm2 = area[pick] * spacing_[0] * spacing_[1] * spacing_[2];
     cut.neck_ratio = neck[pick];
     cut.ostium_distance_mm = g.distance[loop[pick]];
     return cut;

@@ -13,15 +13,17 @@ the mask becomes a tree, whose Marching Tetrahedra surface is one closed surface
    perpendicular to the local skeleton direction (a slab one voxel-extent thick, so that no path
    through faces, edges or corners jumps it);
 4. cut where the cross-section is smallest and the path from the ostium longest, in that order.
-   The score is the section's area times its *neck ratio*: the area over the smaller of the
-   widest sections within 4 skeleton steps behind and ahead (at most 1). A uniform tube scores
-   its area; a neck between wider parts scores less. This matters: when two vessels pass closer
-   than a voxel, blur and partial volume fill a contact patch about as large as a vessel's own
-   section, but only a few voxels long between two much wider parts. Every test cut within 20 %
-   (or two voxels) of the lowest score counts as equal (digitisation noise), and among those the
-   one farthest from the ostium along the skeleton wins: both search fronts reach a false contact
-   last, while a cut near the ostium would sever a trunk. A ring of uniform section is therefore
-   cut opposite the ostium;
+   The score is the section's area times the square of its *neck ratio*: the area over the
+   smaller of the widest sections within 2 skeleton steps behind and ahead (at most 1). A uniform
+   tube scores its area; a neck between wider parts scores far less. This matters: when two
+   vessels pass closer than a voxel, blur and partial volume fill a contact patch that can be
+   larger than a vessel's own section, but only a voxel or two thick between two much wider
+   parts. Only straight stretches of the skeleton compete when the loop has any (where the
+   skeleton turns, the section is ill-defined). Every test cut within 20 % (or two voxels) of the
+   lowest score counts as equal (digitisation noise), and among those the one farthest from the
+   ostium along the skeleton wins: both search fronts reach a false contact last, while a cut
+   near the ostium would sever a trunk. A ring of uniform section is therefore cut opposite the
+   ostium;
 5. clean up: the region-growing post-check (no edge or corner contact that Marching Tetrahedra
    would join across the cut), keep the seeds' components, fill cavities, and count the loops
    again by Euler characteristic; repeat from 1 while loops remain (loops sharing skeleton voxels
@@ -54,8 +56,8 @@ class LoopRecord:
     ``skeleton_voxels``/``length_mm``: the loop's skeleton cycle; ``cut_voxel`` (i, j, k) and
     ``cut_point_mm`` (x, y, z): the skeleton voxel the cut passes through; ``cut_normal``: the unit
     skeleton direction there (physical); ``cut_voxels``/``cut_area_mm2``: the removed cross-section;
-    ``neck_ratio``: that area over the wider sections on both sides of it (1 in a uniform tube,
-    well below 1 at a neck); ``ostium_distance_mm``: from the ostium to the cut along the skeleton; ``round``: the
+    ``neck_ratio``: that area over the wider sections on both sides of it (about 1 in a uniform
+    tube, well below 1 at a neck); ``ostium_distance_mm``: from the ostium to the cut along the skeleton; ``round``: the
     skeletonize-and-cut round that found it."""
 
     index: int

@@ -11,17 +11,19 @@
 // slab as thick as a voxel's extent along that direction, so that no path through faces, edges or
 // corners jumps the slab; the direction from the skeleton voxels 1 to 4 steps behind and ahead,
 // keeping the smallest section). The loop is cut where the cross-section is smallest and the path
-// from the ostium longest, in that order: the score is the section's area times its neck ratio
-// (the area over the smaller of the widest sections within 4 steps behind and ahead, at most 1),
-// so that a neck between wider parts, such as the blurred contact of two vessels that pass closer
-// than a voxel, counts as narrower than a uniform tube of the same area; every test cut within
+// from the ostium longest, in that order: the score is the section's area times the square of
+// its neck ratio (the area over the smaller of the widest sections within 2 steps behind and
+// ahead, at most 1), so that a neck between wider parts, such as the blurred contact of two
+// vessels that pass closer than a voxel (whose patch can be larger than a vessel's own section),
+// counts as far narrower than a uniform tube; only straight stretches of the skeleton compete
+// when the loop has any (at a corner the section is ill-defined); every test cut within
 // 20 % (or two voxels) of the lowest score counts as equal, which absorbs the digitisation noise,
 // and among those the farthest from the ostium along the skeleton wins: both search fronts reach
 // a false contact last, while a cut near the ostium would sever a trunk. The cross-section voxels
 // are removed; then the clean-up: the region-growing post-check (remove_diagonal_contacts) so that
 // Marching Tetrahedra cannot bridge the cut, only the seeds' components kept, cavities filled, and
-// the loops counted again by Euler characteristic (topology.hpp). Rounds repeat until no loop is left but the
-// rings the caller keeps.
+// the loops counted again by Euler characteristic (topology.hpp). Rounds repeat until no loop is
+// left but the rings the caller keeps.
 #include <array>
 #include <cstddef>
 #include <cstdint>
@@ -51,8 +53,8 @@ struct LoopCut {
   double length_mm = 0;             // length of that cycle
   VoxelIndex cut_voxel{0, 0, 0};    // the skeleton voxel the cut passes through (i, j, k)
   std::array<double, 3> cut_normal{0, 0, 0};  // unit skeleton direction there, in mm (i, j, k axes)
-  std::size_t cut_voxels = 0;       // voxels of the cross-section (removed unless kept)
-  double cut_area_mm2 = 0;          // cross-section area: its voxels' volume / the slab thickness
+  std::size_t cut_voxels = 0;       // voxels the cut removes (unless kept): the section and its rim
+  double cut_area_mm2 = 0;          // section area: its voxels' volume / the slab thickness
   double neck_ratio = 1;            // that area / the wider sections on both sides of it (<= 1)
   double ostium_distance_mm = 0;    // along the skeleton from the ostium to the cut voxel
 };
