@@ -117,7 +117,8 @@ class LoopRemoval:
 
     def __str__(self) -> str:
         def topo(t: MaskTopology) -> str:
-            return f"{t.components} component(s), {t.loops} loop(s), {t.cavities} cavit(y/ies)"
+            return (f"{t.components} component(s), {t.loops} loop(s), {t.cavities} "
+                    f"{'cavity' if t.cavities == 1 else 'cavities'}")
 
         lines = [f"loop removal: {len(self.loops)} loop(s) found, {len(self.cuts)} cut, "
                  f"{len(self.loops) - len(self.cuts)} kept ({self.rounds} round(s), {self.seconds:.2f} s)",
