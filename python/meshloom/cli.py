@@ -250,7 +250,7 @@ def cmd_surface(args) -> int:
             truth = None  # a DICOM folder or an odd name: no truth beside it
     result = extract_vessel_surface(volume, seeds, seeds_in=seeds_in, lower=args.lower, upper=args.upper,
                                     radius_mm=args.radius, remove_loops=not args.no_loop_removal,
-                                    keep_rings=args.keep_rings, smoothing_mm=args.smoothing, truth=truth,
+                                    keep_rings=True if args.keep_rings else (args.keep_ring or False), smoothing_mm=args.smoothing, truth=truth,
                                     progress=None)
     out.parent.mkdir(parents=True, exist_ok=True)
     write_surface(out, result.surface)
@@ -522,7 +522,9 @@ def build_parser() -> argparse.ArgumentParser:
                                    "(NAME.png).")
     p.add_argument("image", help="volume file or DICOM folder")
     _add_seed_arguments(p)
-    p.add_argument("--keep-rings", action="store_true", help="keep loops of the vessel (real rings) instead of cutting them")
+    p.add_argument("--keep-rings", action="store_true", help="keep every loop of the vessel (real rings) instead of cutting them")
+    p.add_argument("--keep-ring", nargs=3, type=float, action="append", metavar=("X", "Y", "Z"),
+                   help="keep the loop passing nearest this point, mm (voxel indices with --seed-voxel; repeat for several rings)")
     p.add_argument("--no-loop-removal", action="store_true", help="skip loop removal: the surface keeps every loop")
     p.add_argument("--smoothing", type=float,
                    help="mm: Gaussian smoothing of the image before the surface is extracted, standard deviation "

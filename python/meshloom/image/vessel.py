@@ -104,7 +104,8 @@ def extract_vessel_surface(volume: Volume, seeds, *, seeds_in: str = "physical",
                            progress: ProgressArg = None) -> VesselSurface:
     """Segment the vessel grown from ``seeds`` (connected threshold; thresholds estimated around the
     seeds unless given), cut its loops so it is a tree (unless ``remove_loops`` is False;
-    ``keep_rings`` keeps every loop, see meshloom.image.remove_loops), and extract its surface
+    ``keep_rings``: True keeps every loop, points in the seeds' units keep the loops nearest them,
+    see meshloom.image.remove_loops), and extract its surface
     with :func:`mask_field` + Marching Tetrahedra, from the image smoothed by a Gaussian of
     ``smoothing_mm`` (standard deviation, mm; default half the smallest voxel spacing, 0 = the
     image as it is): it lowers the noise in the vertex positions. ``truth`` (a PhantomTruth) adds the distance of
@@ -126,6 +127,8 @@ def extract_vessel_surface(volume: Volume, seeds, *, seeds_in: str = "physical",
         from .loops import remove_loops as cut_loops
 
         started = time.perf_counter()
+        if not isinstance(keep_rings, bool) and keep_rings is not None:
+            keep_rings = seed_voxels(volume, keep_rings, seeds_in)  # ring points, in the seeds' units
         loops = cut_loops(mask, ijk, seeds_in="voxel", keep_rings=keep_rings, progress=progress)
         mask = loops.mask
         seconds["loop_removal"] = time.perf_counter() - started
