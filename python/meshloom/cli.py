@@ -175,8 +175,8 @@ def cmd_cascade(args) -> int:
         print(f"note: {note}")
     out = Path(args.output)
     _write_structured(result.multiblock, out, args.format)
-    print(f"wrote {out}: {len(result.multiblock.blocks)} block(s) ({result.topology}-grid, stagger {result.stagger:.4g} deg, pitch {args.pitch:g} chords, "
-          f"{report['seconds'] * 1e3:.0f} ms)")
+    print(f"wrote {out}: {len(result.multiblock.blocks)} block(s) ({result.topology}-grid, "
+          f"stagger {result.stagger:.4g} deg, pitch {args.pitch:g} chords, {report['seconds'] * 1e3:.0f} ms)")
     keys = ("folded_cells", "max_skew_deg", "max_normal_growth", "wall_orthogonality_max_deviation_deg",
             "wall_orthogonality_max_deviation_deg_orthogonal_part", "first_cell_min", "first_cell_max",
             "periodic_max_mismatch")
@@ -250,7 +250,8 @@ def cmd_surface(args) -> int:
             truth = None  # a DICOM folder or an odd name: no truth beside it
     result = extract_vessel_surface(volume, seeds, seeds_in=seeds_in, lower=args.lower, upper=args.upper,
                                     radius_mm=args.radius, remove_loops=not args.no_loop_removal,
-                                    keep_rings=True if args.keep_rings else (args.keep_ring or False), smoothing_mm=args.smoothing, truth=truth,
+                                    keep_rings=True if args.keep_rings else (args.keep_ring or False),
+                                    smoothing_mm=args.smoothing, truth=truth,
                                     progress=None)
     out.parent.mkdir(parents=True, exist_ok=True)
     write_surface(out, result.surface)
@@ -522,9 +523,11 @@ def build_parser() -> argparse.ArgumentParser:
                                    "(NAME.png).")
     p.add_argument("image", help="volume file or DICOM folder")
     _add_seed_arguments(p)
-    p.add_argument("--keep-rings", action="store_true", help="keep every loop of the vessel (real rings) instead of cutting them")
+    p.add_argument("--keep-rings", action="store_true",
+                   help="keep every loop of the vessel (real rings) instead of cutting them")
     p.add_argument("--keep-ring", nargs=3, type=float, action="append", metavar=("X", "Y", "Z"),
-                   help="keep the loop passing nearest this point, mm (voxel indices with --seed-voxel; repeat for several rings)")
+                   help="keep the loop passing nearest this point, mm (voxel indices with --seed-voxel; "
+                        "repeat for several rings)")
     p.add_argument("--no-loop-removal", action="store_true", help="skip loop removal: the surface keeps every loop")
     p.add_argument("--smoothing", type=float,
                    help="mm: Gaussian smoothing of the image before the surface is extracted, standard deviation "
