@@ -34,12 +34,15 @@ void bind_marching_tetrahedra(py::module_& m) {
     else if (kind == 'f' && values.itemsize() == 4) s = contour<float>(values, g, iso, cb);
     else if (kind == 'f' || kind == 'i' || kind == 'u') s = contour<double>(values, g, iso, cb);
     else throw InputError("the volume must hold numbers or booleans, got dtype " + std::string(py::str(values.dtype())));
-    std::vector<double> pts(s.points.size() * 3);
-    for (std::size_t i = 0; i < s.points.size(); ++i)
-      for (int c = 0; c < 3; ++c) pts[3 * i + c] = s.points[i][c];
-    py::array_t<std::int64_t> tris({py::ssize_t(s.triangles.size()), py::ssize_t(3)});
-    std::copy(&s.triangles.front()[0], &s.triangles.front()[0] + 3 * s.triangles.size(), tris.mutable_data());
-    return py::make_tuple(adopt(std::move(pts), {py::ssize_t(s.points.size()), 3}), tris);
+    // The surface's own buffers become the arrays (no copy): one capsule owns both.
+    static_assert(sizeof(std::array<double, 3>) == 3 * sizeof(double) && sizeof(std::array<std::int64_t, 3>) == 24);
+    auto* owned = new TriangleSurface(std::move(s));
+    py::capsule free_when_done(owned, [](void* p) { delete static_cast<TriangleSurface*>(p); });
+    const auto np = py::ssize_t(owned->points.size()), nt = py::ssize_t(owned->triangles.size());
+    py::array_t<double> points({np, py::ssize_t(3)}, np ? owned->points.front().data() : nullptr, free_when_done);
+    py::array_t<std::int64_t> triangles({nt, py::ssize_t(3)}, nt ? owned->triangles.front().data() : nullptr,
+                                        free_when_done);
+    return py::make_tuple(points, triangles);
   }, py::arg("values"), py::arg("spacing"), py::arg("origin"), py::arg("direction"), py::arg("iso"), py::arg("progress"),
      "(points float64 (n, 3) mm, triangles int64 (m, 3), outward) of {values >= iso} by Marching Tetrahedra.");
 }
