@@ -14,6 +14,7 @@ pybind11_add_module(_core MODULE
   image/marching_tetrahedra.cpp
   image/region_growing.cpp
   image/boundary_points.cpp
+  image/fuzzy_connectedness.cpp
   structured/quality.cpp
   structured/airfoil.cpp
   structured/successive_layers.cpp

@@ -15,6 +15,7 @@ void bind_hyperbolic(py::module_& m);
 void bind_marching_tetrahedra(py::module_& m);
 void bind_region_growing(py::module_& m);
 void bind_boundary_points(py::module_& m);
+void bind_fuzzy_connectedness(py::module_& m);
 void bind_quality(py::module_& m);
 void bind_airfoil(py::module_& m);
 void bind_successive_layers(py::module_& m);
@@ -48,6 +49,7 @@ PYBIND11_MODULE(_core, m) {
   meshloom::bindings::bind_marching_tetrahedra(image);
   meshloom::bindings::bind_region_growing(image);
   meshloom::bindings::bind_boundary_points(image);
+  meshloom::bindings::bind_fuzzy_connectedness(image);
   meshloom::bindings::bind_quality(structured);
   meshloom::bindings::bind_airfoil(structured);
   meshloom::bindings::bind_successive_layers(structured);

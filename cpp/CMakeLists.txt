@@ -31,6 +31,7 @@ add_library(meshloom SHARED
   src/image/marching_tetrahedra.cpp
   src/image/region_growing.cpp
   src/image/boundary_points.cpp
+  src/image/fuzzy_connectedness.cpp
   src/structured/elliptic.cpp
 )
 add_library(meshloom::meshloom ALIAS meshloom)

@@ -11,6 +11,7 @@ add_executable(meshloom_tests
   test_marching_tetrahedra.cpp
   test_region_growing.cpp
   test_boundary_points.cpp
+  test_fuzzy_connectedness.cpp
   test_quality.cpp
   test_airfoil.cpp
   test_successive_layers.cpp

@@ -1,5 +1,6 @@
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <vector>
@@ -186,4 +187,45 @@ TEST(BoundaryPoints, BadInput) {
   EXPECT_THROW(boundary_points(zero.data(), zero.data(), zero.data(), skew, plain(0.1)), InputError);
   // A flat image has no boundary at all.
   EXPECT_TRUE(boundary_points(zero.data(), zero.data(), zero.data(), g, BoundaryOptions{}).points.empty());
+}
+
+// The blurred cylinder's magnitude (up to a constant factor) at radius r, both in units of sigma.
+static double cylinder_magnitude(double r, double rho) {
+  return std::exp(-0.5 * (r * r + rho * rho)) * std::cyl_bessel_i(1.0, r * rho);
+}
+
+TEST(BoundaryPoints, CylinderPeakRadiusIsTheMaximumOfTheBlurredProfile) {
+  for (double rho : {0.3, 0.8, 1.2, 2.0, 3.5, 7.0, 15.0}) {
+    const double peak = cylinder_peak_radius(rho);
+    EXPECT_GT(cylinder_magnitude(peak, rho), cylinder_magnitude(peak + 1e-3, rho)) << rho;
+    EXPECT_GT(cylinder_magnitude(peak, rho), cylinder_magnitude(peak - 1e-3, rho)) << rho;
+  }
+  // Limits: a thin line's blur peaks at one sigma; wide cylinders at rho - 1 / (2 rho).
+  EXPECT_NEAR(cylinder_peak_radius(0.0), 1.0, 1e-9);
+  EXPECT_NEAR(cylinder_peak_radius(0.01), 1.0, 1e-4);
+  EXPECT_NEAR(cylinder_peak_radius(12.0), 12.0 - 1 / 24.0, 1e-3);
+  // The asymptotic branch above rho = 20 joins the bisection continuously.
+  EXPECT_NEAR(cylinder_peak_radius(19.999), cylinder_peak_radius(20.001) - 0.002, 1e-5);
+  // The peak moves outside thin cylinders: the shift changes sign between rho = 1 and 1.5.
+  EXPECT_LT(1.0 - cylinder_peak_radius(1.0), 0);
+  EXPECT_GT(1.5 - cylinder_peak_radius(1.5), 0);
+  EXPECT_THROW(cylinder_peak_radius(-1.0), InputError);
+  EXPECT_THROW(cylinder_peak_radius(std::numeric_limits<double>::quiet_NaN()), InputError);
+}
+
+TEST(BoundaryPoints, MaxCylinderPeakShiftBoundsEveryRadius) {
+  const CylinderPeakShift worst = max_cylinder_peak_shift();
+  const double cap = worst.shift;
+  EXPECT_GT(cap, 0.1);
+  EXPECT_NEAR(worst.radius_over_sigma - cylinder_peak_radius(worst.radius_over_sigma), cap, 1e-12);
+  double best = -1;
+  for (double rho = 0.05; rho < 30; rho *= 1.05) {
+    const double shift = rho - cylinder_peak_radius(rho);
+    EXPECT_LE(shift, cap + 1e-9) << rho;
+    best = std::max(best, shift);
+  }
+  EXPECT_NEAR(best, cap, 1e-3);  // and it is reached
+  // The first-order shift 1 / (2 r*) overshoots the true one for every rho below the worst case.
+  for (double rho : {0.5, 1.0, 1.5, worst.radius_over_sigma})
+    EXPECT_GT(1 / (2 * cylinder_peak_radius(rho)), rho - cylinder_peak_radius(rho)) << rho;
 }

@@ -27,6 +27,45 @@ void check_geometry(const VoxelGeometry& g) {
 
 }  // namespace
 
+double cylinder_peak_radius(double rho) {
+  require(std::isfinite(rho) && rho >= 0, "cylinder_peak_radius: the radius / sigma must be finite and >= 0");
+  if (rho < 1e-6) return 1.0;
+  // Beyond this the Bessel functions overflow; the asymptotic series is exact to ~1e-5 there.
+  if (rho > 20) return rho - 1 / (2 * rho) + 1 / (8 * rho * rho * rho);
+  // h(r) = rho I1'(r rho) / I1(r rho) - r is positive below the peak (h ~ 1/r - r near 0) and
+  // negative beyond rho + 2 (I1' / I1 < 1): bisect.
+  auto h = [&](double r) {
+    const double x = r * rho;
+    const double i1 = std::cyl_bessel_i(1.0, x);
+    const double d1 = 0.5 * (std::cyl_bessel_i(0.0, x) + std::cyl_bessel_i(2.0, x));
+    return rho * d1 / i1 - r;
+  };
+  double lo = 1e-9, hi = rho + 2;
+  for (int it = 0; it < 100 && hi - lo > 1e-12; ++it) {
+    const double mid = 0.5 * (lo + hi);
+    (h(mid) > 0 ? lo : hi) = mid;
+  }
+  return 0.5 * (lo + hi);
+}
+
+CylinderPeakShift max_cylinder_peak_shift() {
+  // rho - r*(rho) rises from -1 at rho = 0 to one maximum and decays as 1 / (2 rho): golden section.
+  static const CylinderPeakShift best = [] {
+    auto shift_at = [](double rho) { return rho - cylinder_peak_radius(rho); };
+    const double phi = 0.5 * (std::sqrt(5.0) - 1);
+    double a = 0.5, b = 8;
+    double c = b - phi * (b - a), d = a + phi * (b - a);
+    for (int it = 0; it < 80; ++it) {
+      if (shift_at(c) > shift_at(d)) b = d;
+      else a = c;
+      c = b - phi * (b - a), d = a + phi * (b - a);
+    }
+    const double rho = 0.5 * (a + b);
+    return CylinderPeakShift{rho, shift_at(rho)};
+  }();
+  return best;
+}
+
 BoundaryPoints boundary_points(const float* gi, const float* gj, const float* gk, const VoxelGeometry& g,
                                const BoundaryOptions& options, const ProgressCallback& callback) {
   check_geometry(g);
@@ -171,9 +210,15 @@ BoundaryPoints boundary_points(const float* gi, const float* gj, const float* gk
     // One blur for the whole image (scanner plus filter): the median width, robust to noisy fits.
     std::vector<double> widths = result.width;
     std::nth_element(widths.begin(), widths.begin() + widths.size() / 2, widths.end());
-    const double blur2 = widths[widths.size() / 2] * widths[widths.size() / 2];
-    for (std::size_t p = 0; p < total; ++p)
-      for (int c = 0; c < 3; ++c) result.points[p][c] += blur2 * result.mean_curvature[p] * result.normals[p][c];
+    const double blur = widths[widths.size() / 2];
+    // Thin vessels: the first-order shift blur^2 * H overshoots (1/H is near the blur there), so it
+    // is capped at its value on the cylinder with the largest true shift (see BoundaryOptions).
+    const CylinderPeakShift worst = max_cylinder_peak_shift();
+    const double cap = blur / (2 * cylinder_peak_radius(worst.radius_over_sigma));
+    for (std::size_t p = 0; p < total; ++p) {
+      const double shift = std::min(blur * blur * result.mean_curvature[p], cap);
+      for (int c = 0; c < 3; ++c) result.points[p][c] += shift * result.normals[p][c];
+    }
   }
   return result;
 }

@@ -10,11 +10,15 @@ exact ground truth.
     connected_threshold(volume, seeds, lower, upper, seeds_in="physical") -> Volume (uint8 mask)
     estimate_thresholds(volume, seeds, radius_mm=5.0) -> (lower, upper)
     boundary_points(volume, sigma_mm=None, threshold=None) -> BoundaryPoints(points, normals, magnitude)
+    fuzzy_connectedness(volume, seeds, threshold=0.5, mean=None, sigma=None) -> Volume (uint8 mask)
+    plot_mip(volume, path, mask=None, axis="k")   render_surface(surface, path)   (PNG files)
 """
 from __future__ import annotations
 
 from .boundary import BoundaryPoints, boundary_points, image_gradient
+from .fuzzy import estimate_fuzzy_affinity, fuzzy_connectedness, fuzzy_connectivity
 from .isosurface import marching_tetrahedra
+from .pictures import plot_mip, render_surface
 from .io import VOLUME_EXTENSIONS, read_dicom_series, read_volume, volume_format, write_volume
 from .phantom import (KINDS, Phantom, PhantomTruth, make_phantom, phantom_geometry, read_truth, render_phantom,
                       truth_path, write_truth)
@@ -25,4 +29,5 @@ __all__ = ["Volume", "read_volume", "write_volume", "read_dicom_series", "volume
            "Phantom", "PhantomTruth", "make_phantom", "phantom_geometry", "render_phantom", "read_truth",
            "write_truth", "truth_path", "KINDS", "marching_tetrahedra",
            "connected_threshold", "estimate_thresholds", "remove_diagonal_contacts", "BoundaryPoints",
-           "boundary_points", "image_gradient"]
+           "boundary_points", "image_gradient", "fuzzy_connectedness", "fuzzy_connectivity",
+           "estimate_fuzzy_affinity", "plot_mip", "render_surface"]

@@ -118,6 +118,10 @@ def test_default_threshold_finds_sparse_tree_walls_not_background():
     phantom = make_phantom("tree", shape=(256, 256, 160), spacing=(0.3, 0.3, 0.4), noise=0.05, seed=0)
     b = boundary_points(phantom.volume)
     assert len(b) > 1000
+    # Thin vessels (radius 1.5-2.5 voxels): the capped curvature correction keeps the tree at 0.28
+    # voxel RMS (0.40 with the uncapped first-order shift, 0.28 without any correction).
+    rms = np.sqrt(np.mean(phantom.truth.signed_distance(b.points) ** 2)) / 0.3
+    assert rms < 0.33
     distance = np.abs(phantom.truth.signed_distance(b.points)) / 0.4
     assert np.mean(distance > 2) < 0.02
 

@@ -32,9 +32,30 @@ struct BoundaryOptions {
   // The magnitude peak of a blurred curved wall sits sigma^2 * H inside it (H the mean curvature,
   // sigma the total blur: scanner plus filter), a quarter voxel on a 3-voxel tube. When set, every
   // point moves out along its normal by median(width)^2 * H, with H from the divergence of the unit
-  // normal field at the voxel. Off (and Fit::parabola) is the chapter's method as written.
+  // normal field at the voxel, but by at most the first-order shift of the cylinder whose true
+  // shift is largest (max_cylinder_peak_shift(), R near 2 sigma): 0.26 sigma. Below that radius the
+  // first-order shift keeps growing as 1 / R while the true one falls to zero (R = 1.2 sigma) and
+  // turns outward for thinner vessels; the cap sits above the true shifts of all radii so that the
+  // scatter of H on wider vessels is not clipped. Off (and Fit::parabola) is the method as written.
   bool correct_curvature = true;
 };
+
+// The blur model of the curvature correction: a solid cylinder of radius R blurred by a Gaussian of
+// standard deviation sigma has the gradient magnitude
+//   |grad I|(r) = (R / sigma^2) exp(-(r^2 + R^2) / (2 sigma^2)) I1(r R / sigma^2)
+// (I1 the modified Bessel function), which peaks at r* (in units of sigma) where
+// rho I1'(r rho) / I1(r rho) = r, rho = R / sigma. Returns r* / sigma for rho = radius_over_sigma:
+// 1 as rho -> 0 (the peak of a thin line's blur), rho - 1 / (2 rho) for large rho. InputError for a
+// negative or non-finite rho.
+double cylinder_peak_radius(double radius_over_sigma);
+
+// The largest inward shift of a blurred cylinder's magnitude peak: max over rho of
+// (rho - cylinder_peak_radius(rho)), in units of sigma (about 0.19), and the rho where it occurs (~2).
+struct CylinderPeakShift {
+  double radius_over_sigma;
+  double shift;
+};
+CylinderPeakShift max_cylinder_peak_shift();
 
 // gradient_i/j/k: the image gradient's components along the i, j and k axes (intensity per mm,
 // i.e. derivatives by physical length along each axis), each geometry.size[0] * size[1] * size[2]
