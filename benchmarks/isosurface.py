@@ -1,7 +1,9 @@
 """Iso-surface benchmark (issue 4): meshloom's Marching Tetrahedra against vtkFlyingEdges3D (Debian
 VTK, through meshloom's backend call) and scikit-image's marching_cubes when it is installed, on
 the same 512 x 512 x 200 volume and iso-value, side by side in one run. Peak memory is the growth
-of the peak resident set during the call, measured in a fresh process, over the volume's bytes."""
+of the peak resident set during the call, measured in a fresh process, over the volume's bytes.
+The implementations take turns (round-robin, three rounds, best of each), so that the load of a
+shared machine falls on all of them alike."""
 from __future__ import annotations
 
 import json
@@ -54,10 +56,14 @@ def child(impl: str, dtype: str) -> None:
     print(json.dumps({"seconds": seconds, "peak": peak, "bytes": vol.nbytes, "triangles": int(len(out[1]))}))
 
 
-def measure(impl: str, dtype: str, repeats: int = 2) -> dict:
-    runs = [json.loads(subprocess.run([sys.executable, __file__, impl, dtype], capture_output=True, text=True,
-                                      check=True).stdout) for _ in range(repeats)]
-    return min(runs, key=lambda r: r["seconds"])
+def measure_all(cases: dict, repeats: int = 3) -> dict:
+    """{name: best run} of every (impl, dtype) in ``cases``, taking turns."""
+    runs = {name: [] for name in cases}
+    for _ in range(repeats):
+        for name, (impl, dtype) in cases.items():
+            runs[name].append(json.loads(subprocess.run([sys.executable, __file__, impl, dtype], capture_output=True,
+                                                        text=True, check=True).stdout))
+    return {name: min(r, key=lambda x: x["seconds"]) for name, r in runs.items()}
 
 
 def run() -> list[str]:
@@ -69,8 +75,9 @@ def run() -> list[str]:
     except ImportError:
         pass
     # VTK's backend call works on float64; give every implementation the same float64 volume.
-    results = {impl: measure(impl, "float64") for impl in impls}
-    results["meshloom-mt (float32 volume)"] = measure("meshloom-mt", "float32")
+    cases = {impl: (impl, "float64") for impl in impls}
+    cases["meshloom-mt (float32 volume)"] = ("meshloom-mt", "float32")
+    results = measure_all(cases)
     ref = results["vtk-flying-edges"]["seconds"]
     lines = ["| implementation, 512 x 512 x 200 | seconds | / FlyingEdges3D (goal <= 2) | peak / volume bytes (goal <= 3) | triangles |",
              "|---|---:|---:|---:|---:|"]

@@ -97,8 +97,9 @@ void check_geometry(const VoxelGeometry& g) {
   require(std::abs(std::abs(det) - 1.0) < 1e-6, "marching_tetrahedra: direction must be orthonormal (|det| = 1)");
 }
 
-// Inside flags of one row of voxels and their number; `finite` turns false on a NaN or inf. Plain
-// locals and restrict pointers let the compiler vectorise it: this is the one read of the volume.
+// Inside flags of one row of voxels and their number; `finite` turns false on a NaN or inf. This is
+// the one read of the volume; plain locals and restrict pointers keep the loop free of the reloads
+// that the byte stores would otherwise force (they may alias anything).
 template <class T>
 long flag_row(const T* __restrict row, long n, double iso, std::uint8_t* __restrict out, bool& finite) {
   long inside = 0;

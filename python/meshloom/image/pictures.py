@@ -140,7 +140,7 @@ def _render_vtk(points, triangles, path: Path, size, azimuth, elevation, colour)
     poly.SetPolys(cells)
     normals = vtkPolyDataNormals()  # smooth shading; the surface is oriented outward already
     normals.SetInputData(poly)
-    normals.SetFeatureAngle(60)
+    normals.SplittingOff()  # one normal per vertex: smooth shading over the voxel steps
     normals.ConsistencyOff()
     mapper = vtkPolyDataMapper()
     mapper.SetInputConnection(normals.GetOutputPort())
@@ -202,7 +202,7 @@ def _render_matplotlib(points, triangles, path: Path, size, azimuth, elevation, 
         ax.set_xlim(centre[0] - half, centre[0] + half)
         ax.set_ylim(centre[1] - half, centre[1] + half)
         ax.set_zlim(centre[2] - half, centre[2] + half)
-        ax.set_box_aspect((1, 1, 1))
+        ax.set_box_aspect((1, 1, 1), zoom=1.4)  # the 3-D axes leave wide margins otherwise
         ax.view_init(elev=elevation, azim=azimuth)
         ax.set_axis_off()
         tmp = _temporary(path)
