@@ -16,6 +16,7 @@ pybind11_add_module(_core MODULE
   image/region_growing.cpp
   image/boundary_points.cpp
   image/loop_removal.cpp
+  image/fuzzy_connectedness.cpp
   structured/quality.cpp
   structured/airfoil.cpp
   structured/successive_layers.cpp

@@ -36,6 +36,7 @@ add_library(meshloom SHARED
   src/image/topology.cpp
   src/image/skeleton.cpp
   src/image/loop_removal.cpp
+  src/image/fuzzy_connectedness.cpp
   src/structured/elliptic.cpp
   src/structured/elliptic_3d.cpp
 )

@@ -15,6 +15,7 @@ add_executable(meshloom_tests
   test_topology.cpp
   test_skeleton.cpp
   test_loop_removal.cpp
+  test_fuzzy_connectedness.cpp
   test_quality.cpp
   test_airfoil.cpp
   test_successive_layers.cpp
