@@ -7,6 +7,7 @@ the same run and reports the ratio. Peak memory is measured in a fresh subproces
 from __future__ import annotations
 
 import argparse
+import importlib
 import json
 import os
 import platform
@@ -129,26 +130,18 @@ def main() -> int:
     if args.output:
         write_section(Path(args.output), "Transfinite interpolation", machine, table)
 
-    import airfoil
-
-    airfoil_table = "\n".join(airfoil.run())
-    print(airfoil_table)
-    if args.output:
-        write_section(Path(args.output), "Airfoil grids", machine, airfoil_table, airfoil.__doc__.strip())
-
-    import isosurface
-
-    iso_table = "\n".join(isosurface.run())
-    print(iso_table)
-    if args.output:
-        write_section(Path(args.output), "Iso-surfaces", machine, iso_table, isosurface.__doc__.strip())
-
-    import image
-
-    image_table = "\n".join(image.run())
-    print(image_table)
-    if args.output:
-        write_section(Path(args.output), "Segmentation and boundary points", machine, image_table, image.__doc__.strip())
+    # One section per module: each exposes run() -> Markdown table lines and documents its method.
+    sections = [("airfoil", "Airfoil grids"), ("elliptic", "Elliptic 2-D: control functions and solver scaling"),
+                ("topologies", "Airfoil and cascade topologies"), ("hyperbolic_3d", "Hyperbolic 3-D extrusion"),
+                ("elliptic_3d", "Elliptic 3-D grids"), ("isosurface", "Iso-surfaces"),
+                ("image", "Segmentation and boundary points"), ("loops", "Loop removal"),
+                ("fuzzy_pictures", "Fuzzy connectedness and pictures")]
+    for module_name, title in sections:
+        module = importlib.import_module(module_name)
+        table = "\n".join(module.run())
+        print(f"## {title}\n{table}", flush=True)
+        if args.output:
+            write_section(Path(args.output), title, machine, table, module.__doc__.strip())
     return 0
 
 
