@@ -32,6 +32,7 @@ add_library(meshloom SHARED
   src/image/region_growing.cpp
   src/image/boundary_points.cpp
   src/structured/elliptic.cpp
+  src/structured/line_multigrid.cpp
 )
 add_library(meshloom::meshloom ALIAS meshloom)
 set_target_properties(meshloom PROPERTIES

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "meshloom/errors.hpp"
+#include "structured/line_multigrid.hpp"
 
 namespace meshloom::structured {
 namespace {
@@ -93,6 +94,49 @@ struct Solver {
     p = -m.gamma * (m.yeta * lx - m.xeta * ly) / det;
     q = -m.alpha * (m.xxi * ly - m.yxi * lx) / det;
   }
+  // Thomas-Middlecoff control from the current (initial) grid: on each boundary line the 1-D
+  // control -(r_s . r_ss) / |r_s|^2 that keeps its point distribution (P on the j boundaries, Q on
+  // the i boundaries; a periodic grid takes Q from its cut line), blended linearly in arc length.
+  void thomas_middlecoff() {
+    auto control = [&](std::size_t a, std::size_t c, std::size_t b) {  // neighbours a, b of c
+      const double sx = 0.5 * (x[b] - x[a]), sy = 0.5 * (y[b] - y[a]);
+      const double ssx = x[b] - 2 * x[c] + x[a], ssy = y[b] - 2 * y[c] + y[a];
+      return -(sx * ssx + sy * ssy) / (sx * sx + sy * sy);
+    };
+    auto p_line = [&](std::size_t j) {
+      std::vector<double> v(ni);
+      for (std::size_t i = 0; i < ni; ++i) {
+        const bool end = !periodic && (i == 0 || i + 1 == ni);
+        const long I = end ? (i == 0 ? 1 : long(ni) - 2) : long(i);
+        v[i] = control(node(I - 1, long(j)), node(I, long(j)), node(I + 1, long(j)));
+      }
+      return v;
+    };
+    auto q_line = [&](std::size_t i) {
+      std::vector<double> v(nj);
+      for (std::size_t j = 0; j < nj; ++j) {
+        const std::size_t J = std::clamp<std::size_t>(j, 1, nj - 2);
+        v[j] = control(at(i, J - 1), at(i, J), at(i, J + 1));
+      }
+      return v;
+    };
+    const auto p0 = p_line(0), p1 = p_line(nj - 1), q0 = q_line(0), q1 = q_line(periodic ? 0 : ni - 1);
+    auto fraction = [&](std::size_t count, auto index) {  // normalized arc length along a line
+      std::vector<double> s(count, 0.0);
+      for (std::size_t k = 1; k < count; ++k)
+        s[k] = s[k - 1] + std::hypot(x[index(k)] - x[index(k - 1)], y[index(k)] - y[index(k - 1)]);
+      for (auto& v : s) v /= s.back();
+      return s;
+    };
+    for (std::size_t i = 0; i < ni; ++i) {
+      const auto eta = fraction(nj, [&](std::size_t j) { return at(i, j); });
+      for (std::size_t j = 0; j < nj; ++j) P[at(i, j)] = (1 - eta[j]) * p0[i] + eta[j] * p1[i];
+    }
+    for (std::size_t j = 0; j < nj; ++j) {
+      const auto xi = fraction(ni, [&](std::size_t i) { return at(i, j); });
+      for (std::size_t i = 0; i < ni; ++i) Q[at(i, j)] = (1 - xi[i]) * q0[j] + xi[i] * q1[j];
+    }
+  }
   void sync_copies() {
     for (std::size_t i = 0; i < ni; ++i)
       for (std::size_t j = 0; j < nj; ++j) {
@@ -121,6 +165,48 @@ struct Solver {
   }
 };
 
+// A boundary side's initial points as a polyline parametrized by arc length; a sliding point keeps
+// the segment it was last found on, so a projection searches only a few segments around it.
+struct Polyline {
+  std::vector<double> x, y, s;  // points and cumulative arc length
+  bool closed = false;          // the last point is the first (a periodic grid's j-line)
+
+  double length() const { return s.back(); }
+  void point(double t, double& px, double& py) const {
+    if (closed) t -= length() * std::floor(t / length());
+    t = std::clamp(t, 0.0, length());
+    std::size_t k = std::size_t(std::upper_bound(s.begin(), s.end(), t) - s.begin());
+    k = std::clamp<std::size_t>(k, 1, s.size() - 1) - 1;
+    const double u = (t - s[k]) / (s[k + 1] - s[k]);
+    px = x[k] + u * (x[k + 1] - x[k]);
+    py = y[k] + u * (y[k + 1] - y[k]);
+  }
+  // Arc length of the point nearest to (px, py) on the segments within `window` of `seg`.
+  double project(double px, double py, std::size_t& seg) const {
+    const long segments = long(s.size()) - 1, window = 4;
+    double best = 1e300, t = 0;
+    std::size_t best_seg = seg;
+    for (long d = -window; d <= window; ++d) {
+      long k = long(seg) + d;
+      if (closed)
+        k = ((k % segments) + segments) % segments;
+      else if (k < 0 || k >= segments)
+        continue;
+      const std::size_t a = std::size_t(k);
+      const double ex = x[a + 1] - x[a], ey = y[a + 1] - y[a], len2 = ex * ex + ey * ey;
+      const double u = std::clamp(((px - x[a]) * ex + (py - y[a]) * ey) / len2, 0.0, 1.0);
+      const double dist = std::hypot(x[a] + u * ex - px, y[a] + u * ey - py);
+      if (dist < best) {
+        best = dist;
+        best_seg = a;
+        t = s[a] + u * (s[a + 1] - s[a]);
+      }
+    }
+    seg = best_seg;
+    return t;
+  }
+};
+
 }  // namespace
 
 EllipticResult elliptic_2d(const Grid2& initial, const EllipticOptions& o) {
@@ -130,6 +216,7 @@ EllipticResult elliptic_2d(const Grid2& initial, const EllipticOptions& o) {
   require(o.tolerance > 0, "tolerance must be positive");
   require(o.max_iterations > 0, "max_iterations must be positive");
   require(o.smoothing_passes >= 0, "smoothing_passes must be >= 0");
+  require(std::isfinite(o.wall_decay) && o.wall_decay >= 0, "wall_decay must be >= 0");
   require(std::isfinite(o.first_cell) && o.first_cell >= 0, "first_cell must be >= 0 (0 keeps the initial heights)");
   require(!(o.periodic_i && o.wake_points > 0), "a grid has either a periodic branch cut or a wake cut, not both");
   Solver S;
@@ -170,34 +257,88 @@ EllipticResult elliptic_2d(const Grid2& initial, const EllipticOptions& o) {
                        std::to_string(fj) + "); start from an unfolded grid");
   }
 
-  // Wall control: the first interior line of the wall part of j = 0 is placed on the wall
-  // normals (the trailing-edge corners of a C-grid, where the normal is undefined, stay free).
   const std::size_t wake = o.wake_points;
   const std::size_t wall_first = wake ? wake : (S.periodic ? 0 : 1);
   const std::size_t wall_last = wake ? ni - 1 - wake : ni - 2;  // inclusive
-  std::vector<char> held(ni * nj, 0);
-  if (o.wall_control)
-    for (std::size_t i = wall_first; i <= wall_last; ++i) {
-      const long I = long(i);
-      const std::size_t e = S.node(I + 1, 0), w = S.node(I - 1, 0), c = S.at(i, 0), n = S.at(i, 1);
-      const double tx = S.x[e] - S.x[w], ty = S.y[e] - S.y[w], tl = std::hypot(tx, ty);
-      const double cross = tx * (S.y[n] - S.y[c]) - ty * (S.x[n] - S.x[c]);
-      const double h = o.first_cell > 0 ? o.first_cell : std::abs(cross) / tl;
-      const double side = cross >= 0 ? 1 : -1;  // the normal on the grid's side of the wall
-      S.x[n] = S.x[c] - side * h * ty / tl;
-      S.y[n] = S.y[c] + side * h * tx / tl;
-      held[n] = 1;
-    }
-  if (o.wall_control && S.periodic) {
-    S.x[S.at(ni - 1, 1)] = S.x[S.at(0, 1)];
-    S.y[S.at(ni - 1, 1)] = S.y[S.at(0, 1)];
+  const bool hold = o.wall_control && o.wall_mode == WallControl::Hold;
+  const bool hilgenstock = o.wall_control && o.wall_mode == WallControl::HilgenstockWhite;
+
+  // The wall's first line: per wall point its normal side and the requested height (the trailing-
+  // edge corners of a C-grid, where the normal is undefined, are not wall points).
+  struct WallPoint {
+    std::size_t i, c, n, e, w;
+    double side, height, kp = 0, kq = 0;  // kp, kq: first-line displacement per unit P, Q
+  };
+  std::vector<WallPoint> wall;
+  for (std::size_t i = wall_first; i <= wall_last; ++i) {
+    const long I = long(i);
+    WallPoint p{i, S.at(i, 0), S.at(i, 1), S.node(I + 1, 0), S.node(I - 1, 0), 1, 0};
+    const double tx = S.x[p.e] - S.x[p.w], ty = S.y[p.e] - S.y[p.w], tl = std::hypot(tx, ty);
+    const double cross = tx * (S.y[p.n] - S.y[p.c]) - ty * (S.x[p.n] - S.x[p.c]);
+    p.side = cross >= 0 ? 1 : -1;  // the normal on the grid's side of the wall
+    p.height = o.first_cell > 0 ? o.first_cell : std::abs(cross) / tl;
+    wall.push_back(p);
   }
-  {
+  // Lean along the wall tangent and height along the normal of a wall point's first line.
+  auto first_line = [&](const WallPoint& p, double& lean, double& height) {
+    const double tx = S.x[p.e] - S.x[p.w], ty = S.y[p.e] - S.y[p.w], tl = std::hypot(tx, ty);
+    const double dx = S.x[p.n] - S.x[p.c], dy = S.y[p.n] - S.y[p.c];
+    lean = (tx * dx + ty * dy) / tl;
+    height = p.side * (tx * dy - ty * dx) / tl;
+  };
+
+  std::vector<char> held(ni * nj, 0);
+  if (hold) {
+    for (const auto& p : wall) {
+      const double tx = S.x[p.e] - S.x[p.w], ty = S.y[p.e] - S.y[p.w], tl = std::hypot(tx, ty);
+      S.x[p.n] = S.x[p.c] - p.side * p.height * ty / tl;
+      S.y[p.n] = S.y[p.c] + p.side * p.height * tx / tl;
+      held[p.n] = 1;
+    }
+    S.sync_copies();
     std::size_t fi, fj;
     if (S.folded(sign, fi, fj))
       throw InputError("elliptic_2d: first_cell " + std::to_string(o.first_cell) + " folds cell (" +
                        std::to_string(fi) + ", " + std::to_string(fj) +
                        ") of the initial grid; start from a grid with about that first spacing");
+  }
+
+  // Sliding sides: the points between the corners, each with its inner neighbour.
+  std::vector<Side> sides = o.sliding;
+  std::sort(sides.begin(), sides.end());
+  require(std::adjacent_find(sides.begin(), sides.end()) == sides.end(), "sliding: a side is listed twice");
+  std::vector<Polyline> lines;
+  struct Slider {
+    std::size_t b, inner, line, seg;
+  };
+  std::vector<Slider> sliders;
+  std::vector<char> sliding(ni * nj, 0);
+  for (Side side : sides) {
+    const bool along_i = side == Side::JMin || side == Side::JMax;
+    require(!(S.periodic && !along_i), "sliding: i = 0 and i = ni-1 of a periodic grid are its branch cut");
+    require(!(side == Side::JMin && wake > 0), "sliding: j = 0 of a C-grid holds its wake cut");
+    require(!(side == Side::JMin && o.wall_control), "sliding: j = 0 is under wall control (set wall_control false)");
+    Polyline line;
+    line.closed = along_i && S.periodic;
+    const std::size_t count = along_i ? ni : nj, fixed = side == Side::IMin ? 0 : side == Side::IMax ? ni - 1
+                                                        : side == Side::JMin ? 0 : nj - 1;
+    auto point_of = [&](std::size_t k) { return along_i ? S.at(k, fixed) : S.at(fixed, k); };
+    auto inner_of = [&](std::size_t k) {
+      return side == Side::IMin ? S.at(1, k) : side == Side::IMax ? S.at(ni - 2, k)
+           : side == Side::JMin ? S.at(k, 1) : S.at(k, nj - 2);
+    };
+    for (std::size_t k = 0; k < count; ++k) {
+      const std::size_t q = point_of(k);
+      line.s.push_back(k == 0 ? 0 : line.s.back() + std::hypot(S.x[q] - line.x.back(), S.y[q] - line.y.back()));
+      line.x.push_back(S.x[q]);
+      line.y.push_back(S.y[q]);
+    }
+    const std::size_t first = line.closed ? 0 : 1, last = count - 2;  // last: inclusive
+    for (std::size_t k = first; k <= last; ++k) {
+      sliders.push_back({point_of(k), inner_of(k), lines.size(), k});
+      sliding[point_of(k)] = 1;
+    }
+    lines.push_back(std::move(line));
   }
 
   // Unknowns: interior master points not held, plus the lower copy of each wake-cut point.
@@ -207,7 +348,7 @@ EllipticResult elliptic_2d(const Grid2& initial, const EllipticOptions& o) {
   for (std::size_t i = i_first; i + 1 < ni; ++i)
     for (std::size_t j = 0; j + 1 < nj; ++j) {
       const bool cut = j == 0 && wake > 0 && i >= 1 && i + 1 < wake;
-      if ((j == 0 && !(cut && o.periodic_cut)) || held[S.at(i, j)]) continue;
+      if ((j == 0 && !(cut && o.periodic_cut)) || held[S.at(i, j)] || sliding[S.at(i, j)]) continue;
       if (S.periodic && i == 0 && !o.periodic_cut) continue;
       S.unknown[S.at(i, j)] = long(points.size());
       points.push_back(S.at(i, j));
@@ -217,11 +358,12 @@ EllipticResult elliptic_2d(const Grid2& initial, const EllipticOptions& o) {
   std::vector<Solver::Stencil> stencils(n);
   for (std::size_t k = 0; k < n; ++k) stencils[k] = S.stencil(points[k] / nj, points[k] % nj);
 
-  // Interior control from the initial grid, smoothed P along eta and Q along xi.
+  // Interior control, then smoothed P along eta and Q along xi.
   S.P.assign(ni * nj, 0.0);
   S.Q.assign(ni * nj, 0.0);
-  if (o.interior_control)
+  if (o.interior_control && o.interior_source == InteriorControl::InitialGrid)
     for (std::size_t k = 0; k < n; ++k) S.inverse_control(stencils[k], S.P[points[k]], S.Q[points[k]]);
+  if (o.interior_control && o.interior_source == InteriorControl::ThomasMiddlecoff) S.thomas_middlecoff();
   {
     std::vector<double> p2(ni * nj), q2(ni * nj);
     auto is_unknown = [&](std::size_t q) { return S.unknown[q] >= 0; };
@@ -239,17 +381,129 @@ EllipticResult elliptic_2d(const Grid2& initial, const EllipticOptions& o) {
       S.Q.swap(q2);
     }
   }
+  const std::vector<double> P_base = S.P, Q_base = S.Q;
+  std::vector<double> decay(nj, 0.0);
+  for (std::size_t j = 1; j < nj; ++j) decay[j] = std::exp(-o.wall_decay * double(j - 1));
+  // P acts through alpha = |r_eta|^2, which grows by orders of magnitude off a wall: P0 is scaled
+  // by alpha(first line) / alpha so that its push, not its value, decays into the field.
+  std::vector<double> p_reach(ni * nj, 0.0);
+  if (hilgenstock)
+    for (const auto& p : wall) {
+      const double a1 = S.metrics(S.stencil(p.i, 1)).alpha;
+      for (std::size_t j = 1; j + 1 < nj; ++j)
+        p_reach[S.at(p.i, j)] = std::min(1.0, a1 / S.metrics(S.stencil(p.i, j)).alpha);
+    }
+  // The gains that turn the first line's lean and height error into corrections of P0 and Q0: its
+  // displacement per unit P0 (along the wall) and Q0 (off it). Near a wall the rows are dominated
+  // by their eta neighbours, so the grid line i responds like a chain: -u_j + n_j u_{j+1} +
+  // s_j u_{j-1} = -f_j, f_j the push of the decayed correction on point j, u = 0 at both ends.
+  const std::size_t nw = hilgenstock ? wall.size() : 0;
+  std::vector<double> sub(nj), diag(nj), sup(nj), fp(nj), fq(nj);
+  for (std::size_t k = 0; k < nw; ++k) {
+    auto& p = wall[k];
+    const double tx = S.x[p.e] - S.x[p.w], ty = S.y[p.e] - S.y[p.w], tl = std::hypot(tx, ty);
+    for (std::size_t j = 1; j + 1 < nj; ++j) {
+      const auto st = S.stencil(p.i, j);
+      const auto m = S.metrics(st);
+      const auto r = S.row(st);
+      const double d = 2 * (m.alpha + m.gamma);
+      sub[j] = r.s;
+      diag[j] = -1;
+      sup[j] = r.n;
+      fp[j] = m.alpha / (2 * d) * ((S.x[st.e] - S.x[st.w]) * tx + (S.y[st.e] - S.y[st.w]) * ty) / tl * decay[j] *
+              p_reach[S.at(p.i, j)];
+      fq[j] = m.gamma / (2 * d) * p.side * (tx * (S.y[st.n] - S.y[st.s]) - ty * (S.x[st.n] - S.x[st.s])) / tl * decay[j];
+      fp[j] = -fp[j];
+      fq[j] = -fq[j];
+    }
+    for (std::size_t j = 2; j + 1 < nj; ++j) {  // Thomas, both right-hand sides
+      const double f = sub[j] / diag[j - 1];
+      diag[j] -= f * sup[j - 1];
+      fp[j] -= f * fp[j - 1];
+      fq[j] -= f * fq[j - 1];
+    }
+    double up = fp[nj - 2] / diag[nj - 2], uq = fq[nj - 2] / diag[nj - 2];
+    for (std::size_t j = nj - 2; j-- > 1;) {
+      up = (fp[j] - sup[j] * up) / diag[j];
+      uq = (fq[j] - sup[j] * uq) / diag[j];
+    }
+    p.kp = up;
+    p.kq = uq;
+    if (!(p.kp > 0 && p.kq > 0))
+      throw InputError("elliptic_2d: the initial grid's first line at wall point " + std::to_string(p.i) +
+                       " does not leave the wall; start from an unfolded body-fitted grid");
+  }
+
+  // The fixed-point state: unknown x, y; P0 kp and Q0 kq per wall point (displacement units, so
+  // that the accelerated least squares weighs them like the grid); sliding arc lengths.
+  const std::size_t ns = sliders.size();
+  const Eigen::Index m2 = Eigen::Index(2 * n + 2 * nw + ns);
+  const Eigen::Index wall_at = Eigen::Index(2 * n), slide_at = Eigen::Index(2 * n + 2 * nw);
+  auto set_state = [&](const Eigen::VectorXd& v) {
+    for (std::size_t k = 0; k < n; ++k) {
+      S.x[points[k]] = v(Eigen::Index(k));
+      S.y[points[k]] = v(Eigen::Index(k + n));
+    }
+    for (std::size_t k = 0; k < nw; ++k) {
+      const double p0 = v(wall_at + Eigen::Index(k)) / wall[k].kp, q0 = v(wall_at + Eigen::Index(nw + k)) / wall[k].kq;
+      for (std::size_t j = 1; j + 1 < nj; ++j) {
+        const std::size_t q = S.at(wall[k].i, j);
+        if (S.unknown[q] < 0) continue;
+        S.P[q] = P_base[q] + p0 * decay[j] * p_reach[q];
+        S.Q[q] = Q_base[q] + q0 * decay[j];
+      }
+    }
+    for (std::size_t k = 0; k < ns; ++k) {
+      const auto& sl = sliders[k];
+      lines[sl.line].point(v(slide_at + Eigen::Index(k)), S.x[sl.b], S.y[sl.b]);
+    }
+    S.sync_copies();
+  };
+  Eigen::VectorXd u(m2), f(m2), g(m2), f_prev(m2), g_prev(m2);
+  for (std::size_t k = 0; k < n; ++k) {
+    u(Eigen::Index(k)) = S.x[points[k]];
+    u(Eigen::Index(k + n)) = S.y[points[k]];
+  }
+  u.segment(wall_at, Eigen::Index(2 * nw)).setZero();
+  for (std::size_t k = 0; k < ns; ++k) u(slide_at + Eigen::Index(k)) = lines[sliders[k].line].s[sliders[k].seg];
 
   std::vector<Solver::Row> rows(n);
   Eigen::MatrixXd defect(n, 2);
-  auto residual = [&] {
-    double worst = 0;
+  // Rows and defects of the grid equations, and the control part of the fixed-point map, at the
+  // current state: returns the relative residual of both.
+  const double gain = 1.0;  // of the wall corrections
+  // The wall corrections stop moving once the first line is within `settled` of its targets (the
+  // issue's limits are 0.5 degrees and 1 %): from there on the grid equations, with P and Q fixed,
+  // converge at the speed of the plain solve instead of that of the coupled control loop.
+  const double settled = 1e-5;
+  bool frozen = nw == 0;
+  double grid_res = 0, control_res = 0;
+  auto evaluate = [&] {
+    grid_res = control_res = 0;
     for (std::size_t k = 0; k < n; ++k) {
       rows[k] = S.row(stencils[k]);
       const double rx = S.apply(rows[k], stencils[k], S.x), ry = S.apply(rows[k], stencils[k], S.y);
       defect(long(k), 0) = rx;
       defect(long(k), 1) = ry;
-      worst = std::max(worst, std::hypot(rx, ry) / rows[k].scale);
+      grid_res = std::max(grid_res, std::hypot(rx, ry) / rows[k].scale);
+    }
+    for (std::size_t k = 0; k < nw; ++k) {
+      double lean, height;
+      first_line(wall[k], lean, height);
+      f(wall_at + Eigen::Index(k)) = frozen ? 0 : -gain * lean;
+      f(wall_at + Eigen::Index(nw + k)) = frozen ? 0 : gain * (wall[k].height - height);
+      control_res = std::max(control_res, std::hypot(lean, wall[k].height - height) / wall[k].height);
+    }
+    double worst = std::max(grid_res, frozen ? 0.0 : control_res);
+    for (std::size_t k = 0; k < ns; ++k) {
+      auto& sl = sliders[k];
+      const Eigen::Index at = slide_at + Eigen::Index(k);
+      const double t = lines[sl.line].project(S.x[sl.inner], S.y[sl.inner], sl.seg);
+      double step = t - u(at);
+      if (lines[sl.line].closed) step -= lines[sl.line].length() * std::round(step / lines[sl.line].length());
+      f(at) = step;
+      const double spacing = std::hypot(S.x[sl.inner] - S.x[sl.b], S.y[sl.inner] - S.y[sl.b]);
+      worst = std::max(worst, std::abs(step) / spacing);
     }
     return worst;
   };
@@ -260,12 +514,18 @@ EllipticResult elliptic_2d(const Grid2& initial, const EllipticOptions& o) {
   std::vector<Eigen::Triplet<double>> triplets;
   Eigen::SparseLU<SpMat, Eigen::COLAMDOrdering<int>> lu;
   bool analyzed = false;
-  auto factorize = [&] {
+  int result_factorizations = 0, result_krylov = 0;
+  // without_sources: P = Q = 0 (the weights of opposite neighbours averaged).
+  auto assemble = [&](auto& matrix, bool without_sources) {
     triplets.clear();
     triplets.reserve(9 * n);
     for (std::size_t k = 0; k < n; ++k) {
       const auto& st = stencils[k];
-      const auto& r = rows[k];
+      Solver::Row r = rows[k];
+      if (without_sources) {
+        r.e = r.w = 0.5 * (r.e + r.w);
+        r.n = r.s = 0.5 * (r.n + r.s);
+      }
       auto add = [&](std::size_t q, double v) {
         if (S.unknown[q] >= 0) triplets.emplace_back(long(k), S.unknown[q], v);
       };
@@ -279,7 +539,11 @@ EllipticResult elliptic_2d(const Grid2& initial, const EllipticOptions& o) {
       add(st.nw, -r.cross);
       add(st.se, -r.cross);
     }
-    A.setFromTriplets(triplets.begin(), triplets.end());
+    matrix.resize(Eigen::Index(n), Eigen::Index(n));
+    matrix.setFromTriplets(triplets.begin(), triplets.end());
+  };
+  auto factorize = [&] {
+    assemble(A, false);
     if (!analyzed) {
       lu.analyzePattern(A);
       analyzed = true;
@@ -287,38 +551,78 @@ EllipticResult elliptic_2d(const Grid2& initial, const EllipticOptions& o) {
     lu.factorize(A);
     if (lu.info() != Eigen::Success) throw MeshingError("elliptic_2d: the linearized grid equations are singular");
   };
+  // Multigrid on the index grid of the unknowns (a periodic grid's period is ni - 1 columns).
+  bool use_multigrid = o.linear_solver == LinearSolver::Multigrid;
+  internal::RowMatrix A_rows;
+  internal::LineMultigrid mg;
+  internal::IndexGrid index;
+  index.ni = S.periodic ? ni - 1 : ni;
+  index.nj = nj;
+  index.periodic = S.periodic;
+  index.unknown.assign(S.unknown.begin(), S.unknown.begin() + long(index.ni * nj));
+  // Multigrid solves the system scaled to relative units, D^-1 A D with D the rows' local spacings:
+  // its residual norm then weighs a wall cell like a farfield cell, and the scaled operator varies
+  // smoothly across the index grid as the coarse levels assume.
+  Eigen::VectorXd spacing = Eigen::VectorXd::Ones(Eigen::Index(n));
+  // The hierarchy is built without the P, Q terms: first-derivative terms of strong control
+  // (|P| > 2 near a trailing edge) make the operator lose diagonal dominance, which the line
+  // smoother and the Galerkin coarse levels do not survive; BiCGSTAB then solves the full system.
+  internal::RowMatrix A_pre;
+  auto multigrid_setup = [&] {
+    for (std::size_t k = 0; k < n; ++k) spacing(Eigen::Index(k)) = rows[k].scale;
+    assemble(A_rows, false);
+    A_rows = spacing.cwiseInverse().asDiagonal() * A_rows * spacing.asDiagonal();
+    assemble(A_pre, true);
+    A_pre = spacing.cwiseInverse().asDiagonal() * A_pre * spacing.asDiagonal();
+    mg.setup(A_pre, index);
+  };
+  // x and y corrections of the frozen operator: multigrid-preconditioned BiCGSTAB to 1e-3 of
+  // the defect (the outer iteration lags the coefficients by more than that anyway), or the LU.
+  auto linear_solve = [&](Eigen::MatrixXd& step) -> void {
+    if (use_multigrid) {
+      step.resize(Eigen::Index(n), 2);
+      bool ok = true;
+      for (int c = 0; c < 2 && ok; ++c) {
+        Eigen::VectorXd sol = Eigen::VectorXd::Zero(Eigen::Index(n));
+        int its = 0;
+        const Eigen::VectorXd b = defect.col(c).cwiseQuotient(spacing);
+        const double rel = internal::bicgstab(A_rows, mg, b, sol, 1e-3, 30, its);
+        result_krylov += its;
+        ok = rel <= 1e-3;
+        step.col(c) = sol.cwiseProduct(spacing);
+      }
+      if (ok) return;
+      use_multigrid = false;  // fall back to the direct solver for the rest of the run
+      factorize();
+      ++result_factorizations;
+    }
+    step = lu.solve(defect);
+  };
 
   EllipticResult result;
-  double res = residual();
+  set_state(u);
+  double res = evaluate();
   result.initial_residual = res;
   Progress progress(o.progress, "elliptic solve", std::size_t(o.max_iterations));
-  // Anderson acceleration of the fixed-point map u -> u + A^{-1}(-r(u)) over the last few steps:
-  // Picard alone contracts by only ~0.75 per step here (the coefficients lag the grid).
+  // Anderson acceleration of the fixed-point map u -> u + f(u) (f: the Picard correction
+  // A^{-1}(-r) and the control updates) over the last few steps: Picard alone contracts by only
+  // ~0.75 per step here (the coefficients lag the grid).
   const int depth = 6;
-  const Eigen::Index m2 = Eigen::Index(2 * n);
-  Eigen::VectorXd u(m2), f(m2), g(m2), u_prev(m2), f_prev(m2), g_prev(m2);
   std::vector<Eigen::VectorXd> dF, dG;
-  for (std::size_t k = 0; k < n; ++k) {
-    u(Eigen::Index(k)) = S.x[points[k]];
-    u(Eigen::Index(k + n)) = S.y[points[k]];
-  }
-  auto set_grid = [&](const Eigen::VectorXd& v) {
-    for (std::size_t k = 0; k < n; ++k) {
-      S.x[points[k]] = v(Eigen::Index(k));
-      S.y[points[k]] = v(Eigen::Index(k + n));
-    }
-    S.sync_copies();
-  };
   bool refactor = true;
   double best = res;
   int it = 0, best_it = 0;
   for (; it < o.max_iterations && !(res < o.tolerance); ++it) {
     if (refactor) {
-      factorize();
-      ++result.factorizations;
+      if (use_multigrid)
+        multigrid_setup();
+      else
+        factorize();
+      ++result_factorizations;
       refactor = false;
     }
-    const Eigen::MatrixXd step = lu.solve(defect);
+    Eigen::MatrixXd step;
+    linear_solve(step);
     for (std::size_t k = 0; k < n; ++k) {
       f(Eigen::Index(k)) = -step(Eigen::Index(k), 0);
       f(Eigen::Index(k + n)) = -step(Eigen::Index(k), 1);
@@ -341,16 +645,29 @@ EllipticResult elliptic_2d(const Grid2& initial, const EllipticOptions& o) {
       const Eigen::VectorXd gamma = (F.transpose() * F).ldlt().solve(F.transpose() * f);
       for (std::size_t c = 0; c < dG.size(); ++c) next_u -= gamma(Eigen::Index(c)) * dG[c];
     }
-    set_grid(next_u);
+    set_state(next_u);
     std::size_t fi, fj;
     double omega = 1;
     if (S.folded(sign, fi, fj)) {
-      // Accelerated or full steps that fold a cell are replaced by damped plain steps.
+      // Accelerated or full steps that fold a cell are replaced by damped plain steps, of the
+      // direct solver if multigrid made them (its inexact solves are the likelier culprit).
       dF.clear();
       dG.clear();
+      if (use_multigrid) {
+        use_multigrid = false;
+        set_state(u);
+        evaluate();
+        factorize();
+        ++result_factorizations;
+        const Eigen::MatrixXd exact = lu.solve(defect);
+        for (std::size_t k = 0; k < n; ++k) {
+          f(Eigen::Index(k)) = -exact(Eigen::Index(k), 0);
+          f(Eigen::Index(k + n)) = -exact(Eigen::Index(k), 1);
+        }
+      }
       for (int tries = 0;; ++tries) {
         next_u = u + omega * f;
-        set_grid(next_u);
+        set_state(next_u);
         if (!S.folded(sign, fi, fj)) break;
         if (tries == 20) {
           std::ostringstream msg;
@@ -362,7 +679,7 @@ EllipticResult elliptic_2d(const Grid2& initial, const EllipticOptions& o) {
       }
     }
     u = next_u;
-    const double next = residual();
+    double next = evaluate();
     if (!std::isfinite(next)) throw MeshingError("elliptic_2d diverged at iteration " + std::to_string(it + 1));
     // A fresh factorization (and history) when the old one lets the residual jump or stall;
     // the accelerated residual is not monotone, so small rises are normal.
@@ -370,7 +687,12 @@ EllipticResult elliptic_2d(const Grid2& initial, const EllipticOptions& o) {
       best = next;
       best_it = it;
     }
-    if (!(next < 5 * res) || it - best_it > 12 || omega < 1) {
+    const bool freeze = !frozen && control_res < settled;
+    if (freeze) {
+      frozen = true;
+      best = next = evaluate();  // without the control part
+    }
+    if (freeze || !(next < 5 * res) || it - best_it > 12 || omega < 1) {
       best_it = it;
       refactor = true;
       dF.clear();
@@ -381,8 +703,17 @@ EllipticResult elliptic_2d(const Grid2& initial, const EllipticOptions& o) {
   }
   progress.finish();
   result.iterations = it;
+  result.factorizations = result_factorizations;
+  result.multigrid = use_multigrid;
+  result.krylov_iterations = result_krylov;
   result.residual = res;
   result.converged = res < o.tolerance;
+  for (const auto& p : wall) {
+    double lean, height;
+    first_line(p, lean, height);
+    result.wall_angle_max_deg = std::max(result.wall_angle_max_deg, std::abs(std::atan2(lean, height)) * 180 / M_PI);
+    result.first_cell_max_error = std::max(result.first_cell_max_error, std::abs(height / p.height - 1));
+  }
   result.grid = Grid2(ni, nj, 2);
   for (std::size_t q = 0; q < ni * nj; ++q) {
     result.grid.xyz[2 * q] = S.x[q];

@@ -182,7 +182,8 @@ def airfoil_grid(airfoil: Airfoil, topology: str = "C", ni: int = 350, nj: int =
         wall = (0, len(loop))
         cuts = [((0, 0), (len(loop), len(loop)))]  # the first and last i-lines
     if method == "elliptic":
-        # Wall control holds 90-degree lines and the first cell; the cut is solved through.
+        # Hilgenstock-White wall control brings the lines to 90 degrees and the first cell to the
+        # request; the cut is solved through.
         wake_cut = cuts[0][0][1] + 1 if topology == "C" else 0
         solved = elliptic(grid, periodic_i=topology == "O", wake_points=wake_cut, first_cell=first_cell * chord,
                           progress=progress)

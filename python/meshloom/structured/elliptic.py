@@ -1,8 +1,9 @@
 """Elliptic (Winslow / Thompson-Thames-Mastin) grid generation in 2-D, lecture 3.4.
 
 Solves alpha (x_xixi + P x_xi) - 2 beta x_xieta + gamma (x_etaeta + Q x_eta) = 0 from an initial
-grid, with interior control taken from that grid, wall control at j = 0 (90-degree lines and the
-requested first-cell height) and periodic cuts. See cpp/include/meshloom/structured/elliptic.hpp.
+grid, with interior control taken from that grid or Thomas-Middlecoff, Hilgenstock-White wall control
+at j = 0 (90-degree lines and the requested first-cell height), periodic cuts and sliding boundary
+points. See cpp/include/meshloom/structured/elliptic.hpp.
 """
 from __future__ import annotations
 
@@ -17,29 +18,47 @@ from .grid import StructuredGrid
 
 __all__ = ["EllipticResult", "elliptic"]
 
+WALL_CONTROLS = ("hilgenstock-white", "hold", "none")
+INTERIOR_CONTROLS = ("initial", "thomas-middlecoff", "none")
+SIDES = ("i_min", "i_max", "j_min", "j_max")
+LINEAR_SOLVERS = ("direct", "multigrid")
+
 
 @dataclass
 class EllipticResult:
     grid: StructuredGrid
     iterations: int          # outer (Picard) iterations, one linear solve each
-    factorizations: int      # sparse LU factorizations among them
+    factorizations: int      # sparse LU factorizations (or multigrid set-ups) among them
     residual: float          # relative residual reached (largest Jacobi correction / local spacing)
     initial_residual: float
     converged: bool
+    wall_angle_max_deg: float    # largest deviation from 90 deg of the first line at the j = 0 wall
+    first_cell_max_error: float  # largest |first height / requested - 1| there
+    multigrid: bool              # the linear solves ran on multigrid to the end (no fallback to LU)
+    krylov_iterations: int       # BiCGSTAB iterations over all multigrid solves
 
 
-def elliptic(grid, *, periodic_i: bool = False, wake_points: int = 0, wall_control: bool = True,
-             first_cell: float = 0.0, periodic_cut: bool = True, interior_control: bool = True,
-             smoothing_passes: int = 5,
-             tolerance: float = 1e-8, max_iterations: int = 200, progress: ProgressArg = None) -> EllipticResult:
+def elliptic(grid, *, periodic_i: bool = False, wake_points: int = 0, wall_control: bool | str = True,
+             first_cell: float = 0.0, periodic_cut: bool = True, interior_control: bool | str = True,
+             smoothing_passes: int = 5, wall_decay: float = 0.4, sliding: tuple[str, ...] = (),
+             linear_solver: str = "direct", tolerance: float = 1e-8, max_iterations: int = 200,
+             progress: ProgressArg = None) -> EllipticResult:
     """Solve the elliptic grid equations from ``grid`` (a StructuredGrid or float64 (ni, nj, 2) array).
 
     periodic_i: O-grid, the first and last i-lines are the same points (the branch cut).
     wake_points: C-grid, the first and last ``wake_points`` points of j = 0 coincide (the wake cut).
     wall_control: the lines leave j = 0 (its wall part) at 90 degrees with first-cell height
-        ``first_cell`` (0 keeps the initial grid's heights).
-    interior_control: P, Q from the initial grid (its point distributions kept, its kinks
-        smoothed over ``smoothing_passes``); False solves plain Winslow (P = Q = 0) off the wall.
+        ``first_cell`` (0 keeps the initial grid's heights). "hilgenstock-white" (or True):
+        iterated P, Q corrections on the first line decaying as exp(-wall_decay (j - 1)) into the
+        field, frozen once the first line is within 1e-5 of its height of the targets; "hold": the first line is placed on the wall normals and held; "none" (or False).
+    interior_control: "initial" (or True): P, Q from the initial grid (its point distributions
+        kept, its kinks smoothed over ``smoothing_passes``); "thomas-middlecoff": from the boundary
+        point distributions, blended across; "none" (or False): plain Winslow off the wall.
+    sliding: sides ("i_min", "i_max", "j_min", "j_max") whose points slide along their initial
+        polyline so that grid lines meet them at 90 degrees (corners stay).
+    linear_solver: "direct" (sparse LU) or "multigrid" (BiCGSTAB with a line-relaxation multigrid
+        preconditioner, cost ~N per solve; it falls back to the LU when a solve stalls, as it does
+        under the strong interior control of airfoil grids: check ``multigrid`` in the result).
     periodic_cut: False holds the cut points where they are (a Dirichlet cut, for comparison).
     Iterates until the relative residual is below ``tolerance`` or ``max_iterations`` is reached
     (check ``converged``). Raises MeshingError if the iteration cannot avoid folding a cell.
@@ -50,10 +69,31 @@ def elliptic(grid, *, periodic_i: bool = False, wake_points: int = 0, wall_contr
                          ("smoothing_passes", smoothing_passes)):
         if isinstance(value, bool) or not isinstance(value, int) or value < 0:
             raise InputError(f"{label} must be a non-negative integer, got {value!r}")
+    wall = _choice("wall_control", wall_control, WALL_CONTROLS, {True: "hilgenstock-white", False: "none"})
+    interior = _choice("interior_control", interior_control, INTERIOR_CONTROLS, {True: "initial", False: "none"})
+    sides = [sliding] if isinstance(sliding, str) else list(sliding)
+    for side in sides:
+        if side not in SIDES:
+            raise InputError(f"sliding sides are {', '.join(SIDES)}; got {side!r}")
+    if linear_solver not in LINEAR_SOLVERS:
+        raise InputError(f"linear_solver must be one of {', '.join(LINEAR_SOLVERS)}, got {linear_solver!r}")
     with progress_callback(progress, int(np.prod(np.shape(points)[:2]))) as callback:
-        out = _s.elliptic_2d(points, bool(periodic_i), int(wake_points), bool(wall_control), float(first_cell),
-                             bool(periodic_cut), bool(interior_control), int(smoothing_passes), float(tolerance), int(max_iterations),
-                             callback)
+        out = _s.elliptic_2d(points, bool(periodic_i), int(wake_points), wall != "none", float(first_cell),
+                             bool(periodic_cut), interior != "none", int(smoothing_passes), float(tolerance),
+                             int(max_iterations), callback, wall_mode="hold" if wall == "hold" else "hilgenstock-white",
+                             wall_decay=float(wall_decay),
+                             interior_source="thomas-middlecoff" if interior == "thomas-middlecoff" else "initial",
+                             sliding=sides, linear_solver=linear_solver)
     return EllipticResult(StructuredGrid(out["points"], name=name), int(out["iterations"]),
                           int(out["factorizations"]), float(out["residual"]), float(out["initial_residual"]),
-                          bool(out["converged"]))
+                          bool(out["converged"]), float(out["wall_angle_max_deg"]), float(out["first_cell_max_error"]),
+                          bool(out["multigrid"]), int(out["krylov_iterations"]))
+
+
+def _choice(label, value, names, aliases):
+    """A named option that also takes True / False for its usual on / off values."""
+    if isinstance(value, bool):
+        return aliases[value]
+    if value not in names:
+        raise InputError(f"{label} must be one of {', '.join(names)} (or True / False), got {value!r}")
+    return value

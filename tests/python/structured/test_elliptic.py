@@ -32,11 +32,12 @@ def test_annulus_converges_stays_periodic_and_holds_the_wall():
     assert r.converged and r.residual < 1e-8 < r.initial_residual
     assert (signed_areas(p) > 0).all()
     np.testing.assert_array_equal(p[0], p[-1])
+    # Hilgenstock-White control settles at 1e-5 of the first height (0.02).
     radius = np.linalg.norm(p[:, 1], axis=-1)
-    np.testing.assert_allclose(radius, 1.02, rtol=1e-9)
+    np.testing.assert_allclose(radius, 1.02, atol=2e-6)
     # First line on the radial normals: the wall point and its j = 1 point are collinear with 0.
     cross = p[:, 0, 0] * p[:, 1, 1] - p[:, 0, 1] * p[:, 1, 0]
-    np.testing.assert_allclose(cross, 0, atol=1e-9)
+    np.testing.assert_allclose(cross, 0, atol=2e-6)
     np.testing.assert_array_equal(p[:, [0, -1]], p0[:, [0, -1]])
 
 
@@ -139,3 +140,141 @@ def test_bad_grids():
     r[4, 2] = np.nan
     with pytest.raises(meshloom.InputError):
         elliptic(r, periodic_i=True)
+
+
+def wall_figures(p, i0, i1, height):
+    """Largest deviation from 90 deg and largest relative first-height error of the lines leaving
+    j = 0 at wall points i0..i1 (central tangent), from the grid alone."""
+    wall = p[:-1, 0]  # the periodic annulus: column ni-1 is column 0
+    tangent = (np.roll(wall, -1, axis=0) - np.roll(wall, 1, axis=0))[i0:i1 + 1]
+    off = p[i0:i1 + 1, 1] - p[i0:i1 + 1, 0]
+    cross = tangent[:, 0] * off[:, 1] - tangent[:, 1] * off[:, 0]
+    along = np.einsum("ij,ij->i", tangent, off)
+    angle = np.degrees(np.arctan2(np.abs(along), np.abs(cross)))
+    h = np.abs(cross) / np.linalg.norm(tangent, axis=1)
+    return angle.max(), np.abs(h / height - 1).max()
+
+
+def test_hilgenstock_white_moves_the_first_line_to_the_request():
+    # The annulus starts with a first spacing of 0.0075 and wobbly lines; the control brings the
+    # first line to 0.02 and 90 degrees without holding it, and the corrections reach beyond it.
+    p0 = annulus()
+    hw = elliptic(p0, periodic_i=True, first_cell=0.02)
+    hold = elliptic(p0, periodic_i=True, first_cell=0.02, wall_control="hold")
+    assert hw.converged and hold.converged
+    angle, error = wall_figures(hw.grid.points, 0, 59, 0.02)
+    angle0, error0 = wall_figures(p0, 0, 59, 0.02)
+    assert error0 > 0.5 and angle < 0.01 and error < 1e-4
+    assert angle == pytest.approx(hw.wall_angle_max_deg, abs=1e-9)
+    assert error == pytest.approx(hw.first_cell_max_error, abs=1e-9)
+    assert np.abs(hw.grid.points[:, 2:] - hold.grid.points[:, 2:]).max() > 1e-4
+    assert (signed_areas(hw.grid.points) > 0).all()
+    # A steeper decay keeps the corrections nearer the wall: the third line moves less from the
+    # held-line solution.
+    steep = elliptic(p0, periodic_i=True, first_cell=0.02, wall_decay=2.0)
+    assert steep.converged
+    far = (slice(None), slice(4, -1))
+    assert np.abs(steep.grid.points[far] - hold.grid.points[far]).max() < \
+        np.abs(hw.grid.points[far] - hold.grid.points[far]).max()
+
+
+def stretched_rectangle(ni=25, nj=17, wobble=0.3):
+    def geometric(n, ratio, length):
+        v = np.concatenate([[0.0], np.cumsum(ratio ** np.arange(1, n))])
+        return v * length / v[-1]
+    xs, ys = geometric(ni, 1.15, 2.0), geometric(nj, 1.2, 1.0)
+    X, Y = np.meshgrid(xs, ys, indexing="ij")
+    p = np.stack([X, Y], axis=-1)
+    # Each interior point moves by up to `wobble` of its next spacing in x and y.
+    i, j = np.meshgrid(np.arange(1, ni - 1), np.arange(1, nj - 1), indexing="ij")
+    d = wobble * np.sin(7.0 * i) * np.cos(5.0 * j)
+    p[1:-1, 1:-1, 0] += d * np.diff(xs)[1:, None]
+    p[1:-1, 1:-1, 1] += d * np.diff(ys)[None, 1:]
+    return p, np.stack([X, Y], axis=-1)
+
+
+def test_thomas_middlecoff_keeps_the_boundary_point_distributions():
+    p0, tensor = stretched_rectangle()
+    tm = elliptic(p0, wall_control=False, interior_control="thomas-middlecoff", smoothing_passes=0)
+    plain = elliptic(p0, wall_control=False, interior_control="none")
+    initial = elliptic(p0, wall_control=False, interior_control="initial", smoothing_passes=0)
+    assert tm.converged and plain.converged and initial.converged
+    assert np.abs(tm.grid.points - tensor).max() < 1e-7
+    assert np.abs(plain.grid.points - tensor).max() > 1e-3
+    assert np.abs(initial.grid.points - tensor).max() > 1e-3  # keeps the perturbation
+
+
+def diverging_channel(ni=31, nj=16):
+    x = np.linspace(0, 2, ni)
+    s = np.linspace(0, 1, nj)
+    X, S = np.meshgrid(x, s, indexing="ij")
+    return np.stack([X, S * (1 + 0.5 * X)], axis=-1)
+
+
+def outflow_angle(p):
+    b, inner = p[-1, 1:-1], p[-2, 1:-1]
+    tangent = p[-1, 2:] - p[-1, :-2]
+    d = b - inner
+    c = np.abs(np.einsum("ij,ij->i", tangent, d)) / np.linalg.norm(tangent, axis=1) / np.linalg.norm(d, axis=1)
+    return (90 - np.degrees(np.arccos(c))).max()
+
+
+def test_sliding_points_stay_on_the_outflow_and_meet_it_at_90_degrees():
+    p0 = diverging_channel()
+    fixed = elliptic(p0, wall_control=False, interior_control=False)
+    slid = elliptic(p0, wall_control=False, interior_control=False, sliding=("i_max",))
+    assert fixed.converged and slid.converged
+    out = slid.grid.points[-1]
+    np.testing.assert_allclose(out[:, 0], 2.0, atol=1e-12)
+    assert (np.diff(out[:, 1]) > 0).all() and out[0, 1] == 0 and out[-1, 1] == 2
+    assert outflow_angle(fixed.grid.points) > 5 and outflow_angle(slid.grid.points) < 0.1
+    np.testing.assert_array_equal(slid.grid.points[0], p0[0])  # the other sides stay
+
+
+def test_multigrid_gives_the_direct_solvers_grid():
+    p0 = annulus(129, 49)
+    kw = dict(periodic_i=True, wall_control=False, interior_control=False)
+    direct = elliptic(p0, linear_solver="direct", **kw)
+    mg = elliptic(p0, linear_solver="multigrid", **kw)
+    assert direct.converged and mg.converged and mg.multigrid and not direct.multigrid
+    assert mg.krylov_iterations > 0 == direct.krylov_iterations
+    p, q = direct.grid.points, mg.grid.points
+    spacing = np.minimum(np.linalg.norm(np.gradient(p, axis=0), axis=-1), np.linalg.norm(np.gradient(p, axis=1), axis=-1))
+    assert (np.linalg.norm(p - q, axis=-1) / spacing).max() < 1e-6
+
+
+def test_multigrid_falls_back_to_the_direct_solver_under_strong_control():
+    # The NACA C-grid's interior control defeats the multigrid preconditioner; the run still
+    # converges, on the LU, to the same grid.
+    g = airfoil_grid(naca("0012"), "C", 175, 50, 1.04e-5, 15.0)
+    wake = g.cuts[0][0][1] + 1
+    direct = elliptic(g.grid, wake_points=wake, first_cell=1.04e-5)
+    mg = elliptic(g.grid, wake_points=wake, first_cell=1.04e-5, linear_solver="multigrid")
+    assert mg.converged and not mg.multigrid and mg.krylov_iterations > 0
+    assert np.abs(mg.grid.points - direct.grid.points).max() < 1e-8 * 15
+
+
+def test_multigrid_work_per_solve_does_not_grow_with_the_grid():
+    # The scaling check without timing: BiCGSTAB iterations per linear solve stay about constant
+    # when ni and nj double twice, so the cost per outer iteration grows like N.
+    per_solve = []
+    for ni, nj in ((65, 25), (129, 49), (257, 97)):
+        r = elliptic(annulus(ni, nj), periodic_i=True, wall_control=False, interior_control=False,
+                     linear_solver="multigrid")
+        assert r.converged and r.multigrid
+        per_solve.append(r.krylov_iterations / (2 * r.iterations))
+    assert per_solve[-1] < 1.5 * per_solve[0] + 1
+
+
+@pytest.mark.parametrize("kwargs, match", [
+    (dict(wall_control="sorenson"), "wall_control"),
+    (dict(interior_control="tm"), "interior_control"),
+    (dict(sliding=("outflow",)), "sliding"),
+    (dict(sliding=("i_min",)), "branch cut"),
+    (dict(sliding=("j_max", "j_max")), "twice"),
+    (dict(linear_solver="lu"), "linear_solver"),
+    (dict(wall_decay=-1.0), "wall_decay"),
+])
+def test_bad_new_options(kwargs, match):
+    with pytest.raises(meshloom.InputError, match=match):
+        elliptic(annulus(21, 7), periodic_i=True, **kwargs)

@@ -7,51 +7,83 @@
 // at the current grid, and the linear system, one operator shared by x and y, is solved directly
 // (sparse LU). A factorization is reused while it still reduces the residual fast, so most outer
 // iterations cost two triangular solves.
-//  - Interior control: the P, Q that make the initial grid an exact solution (the 2x2 "inverse"
-//    control), smoothed P along eta and Q along xi, so the grid keeps the initial point
-//    distributions while its kinks are smoothed out.
-//  - Wall control on j = 0 (its wall part for a C-grid): the first interior line is held on the
-//    wall normals at the requested first-cell height. This is the limit that Hilgenstock-White
-//    control iterates toward (P, Q corrections on the first line until the lines leave the wall at
-//    90 degrees with the requested height), imposed in one step instead of by a gain loop.
+//  - Interior control: either the P, Q that make the initial grid an exact solution (the 2x2
+//    "inverse" control), smoothed P along eta and Q along xi, so the grid keeps the initial point
+//    distributions while its kinks are smoothed out; or Thomas-Middlecoff: P from the point
+//    distributions of the j boundaries, Q from those of the i boundaries, each the 1-D value
+//    -(r_s . r_ss) / |r_s|^2 that the scaled form needs, interpolated across by arc length.
+//  - Wall control on j = 0 (its wall part for a C-grid), Hilgenstock-White type: corrections
+//    P0(i), Q0(i) act on the first interior line and decay as exp(-decay (j - 1)) into the field;
+//    each outer iteration moves them by the lean of the first line off the wall normal and by its
+//    height error, divided by the first line's response to P0 and Q0 (the grid line taken as a
+//    chain of its eta neighbours). P0 is scaled by alpha(first line) / alpha so that its push,
+//    not its value, decays (alpha grows by orders of magnitude off a wall). The corrections are
+//    part of the accelerated fixed-point state until the first line is within 1e-5 of its height
+//    of the targets; then they are frozen and the grid equations converge to `tolerance`.
+//    `WallControl::Hold` instead places the first line on the normals and keeps it there.
 //  - Cuts: an O-grid's branch cut (i periodic) and a C-grid's wake cut (the first and last
 //    `wake_points` points of j = 0 coincide) are solved through as periodic conditions, so grid
 //    lines cross them smoothly (lecture 3.4: Dirichlet cuts give kinks). Cut points slide.
+//  - Sliding boundaries: points of the chosen sides move along the initial side's polyline to the
+//    foot of the perpendicular from their interior neighbour, so grid lines meet those sides at
+//    90 degrees; their arc-length positions are part of the fixed-point state. Corners stay.
 // All other boundary points stay fixed.
 #include <cstddef>
+#include <vector>
 
 #include "meshloom/progress.hpp"
 #include "meshloom/structured/grid.hpp"
 
 namespace meshloom::structured {
 
+enum class WallControl { HilgenstockWhite, Hold };
+enum class InteriorControl { InitialGrid, ThomasMiddlecoff };
+// Linear solver of each outer iteration: sparse LU, or BiCGSTAB preconditioned by geometric
+// multigrid with alternating line relaxation (cost ~N per solve instead of the LU's ~N^1.5).
+// Multigrid falls back to the LU for the rest of the run if a solve does not reduce its residual
+// to 1e-3 in 30 iterations or its step folds a cell, which happens with strong interior control
+// (the P, Q terms of an airfoil grid's inverse control): it pays off for weakly controlled grids.
+enum class LinearSolver { Direct, Multigrid };
+enum class Side { IMin, IMax, JMin, JMax };  // the grid lines i = 0, i = ni-1, j = 0, j = nj-1
+
 struct EllipticOptions {
   bool periodic_i = false;       // O-grid: the i = 0 and i = ni-1 lines are the same points
   std::size_t wake_points = 0;   // C-grid: points per wake half on j = 0 (0 = no wake cut)
-  bool wall_control = true;      // hold 90-degree lines and the first-cell height at j = 0
+  bool wall_control = true;      // 90-degree lines and the first-cell height at j = 0
+  WallControl wall_mode = WallControl::HilgenstockWhite;
+  double wall_decay = 0.4;       // decay rate per index step of the wall corrections into the field
   double first_cell = 0;         // requested first-cell height (0 keeps the initial grid's)
   bool periodic_cut = true;      // false: cut points stay where they are (a Dirichlet cut)
   bool interior_control = true;  // false: P = Q = 0 away from the wall (plain Winslow)
+  InteriorControl interior_source = InteriorControl::InitialGrid;
+  std::vector<Side> sliding;     // sides whose points slide along their initial polyline
   int smoothing_passes = 5;      // smoothing of the interior control functions
-  // Converged when every point satisfies its equations to `tolerance` of its local cell size: the
-  // largest Jacobi correction divided by the smaller of the point's two spacings.
+  // Converged when every point satisfies its equations to `tolerance` of its local cell size (the
+  // largest Jacobi correction divided by the smaller of the point's two spacings) and every
+  // sliding point is within `tolerance` of its spacing of the foot of its perpendicular.
   double tolerance = 1e-8;
   int max_iterations = 200;      // outer (Picard) iterations
+  LinearSolver linear_solver = LinearSolver::Direct;
   ProgressCallback progress;
 };
 
 struct EllipticResult {
   Grid2 grid;
   int iterations = 0;             // outer iterations (linear solves)
-  int factorizations = 0;
+  int factorizations = 0;         // LU factorizations or multigrid set-ups
+  bool multigrid = false;         // the linear solves ended with multigrid (no fallback to LU)
+  int krylov_iterations = 0;      // BiCGSTAB iterations over all solves (multigrid only)
   double residual = 0;            // relative residual at the end (see EllipticOptions::tolerance)
   double initial_residual = 0;
   bool converged = false;
+  double wall_angle_max_deg = 0;    // largest deviation from 90 degrees of the first line at the wall
+  double first_cell_max_error = 0;  // largest |height / requested - 1| of the first line
 };
 
-// InputError for a non-planar grid, fewer than 3 x 3 points, bad options, a wake cut whose halves
-// do not coincide, a periodic grid whose first and last i-lines differ, or a folded initial grid;
-// MeshingError if the iteration cannot avoid folding a cell.
+// InputError for a non-planar grid, fewer than 3 x 3 points, bad options (a sliding side that is a
+// cut, or j = 0 under wall control), a wake cut whose halves do not coincide, a periodic grid
+// whose first and last i-lines differ, or a folded initial grid; MeshingError if the iteration
+// cannot avoid folding a cell.
 EllipticResult elliptic_2d(const Grid2& initial, const EllipticOptions& options = {});
 
 }  // namespace meshloom::structured
