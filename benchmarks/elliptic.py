@@ -15,6 +15,7 @@ import time
 
 import numpy as np
 
+from meshloom import MeshingError
 from meshloom.structured import elliptic, grid_quality, naca
 from meshloom.structured.airfoil_grids import airfoil_grid
 
@@ -48,7 +49,10 @@ def run() -> list[str]:
                       ("first line held on the normals", dict(wall_control="hold")),
                       ("Hilgenstock-White + Thomas-Middlecoff interior", dict(interior_control="thomas-middlecoff")),
                       ("Hilgenstock-White + sliding farfield", dict(sliding=("j_max",)))):
-        lines.append(_row(label, *_timed(grid, **base, **kw)))
+        try:
+            lines.append(_row(label, *_timed(grid, **base, **kw)))
+        except MeshingError as error:
+            lines.append(f"| {label} | failed: {error} | | | | | | |")
 
     sizes = [(176, 50), (350, 100), (700, 200)]
     times = []

@@ -49,8 +49,8 @@ TEST(Elliptic, AnnulusConvergesStaysPeriodicAndOrthogonalAtTheWall) {
   EXPECT_TRUE(r.converged);
   EXPECT_LT(r.residual, o.tolerance);
   EXPECT_GT(r.initial_residual, 1e3 * o.tolerance);
-  EXPECT_LT(r.wall_angle_max_deg, 0.01);  // the corrections settle at 1e-5 of the first height
-  EXPECT_LT(r.first_cell_max_error, 1e-4);
+  EXPECT_LT(r.wall_angle_max_deg, 0.05);  // the corrections settle at 1e-4 of the first height
+  EXPECT_LT(r.first_cell_max_error, 1e-3);
   EXPECT_GT(min_signed_area(r.grid), 0);  // clockwise i, outward j: positive areas
   for (std::size_t j = 0; j < g0.nj; ++j) {
     EXPECT_EQ(r.grid.at(0, j)[0], r.grid.at(g0.ni - 1, j)[0]);
@@ -59,8 +59,8 @@ TEST(Elliptic, AnnulusConvergesStaysPeriodicAndOrthogonalAtTheWall) {
   for (std::size_t i = 0; i + 1 < g0.ni; ++i) {  // first line on the radial normals, 0.02 out
     const double* w = r.grid.at(i, 0);
     const double* f = r.grid.at(i, 1);
-    EXPECT_NEAR(std::hypot(f[0], f[1]), 1.02, 2e-6);
-    EXPECT_NEAR(w[0] * f[1] - w[1] * f[0], 0, 2e-6);
+    EXPECT_NEAR(std::hypot(f[0], f[1]), 1.02, 2e-5);
+    EXPECT_NEAR(w[0] * f[1] - w[1] * f[0], 0, 2e-5);
   }
   // Boundary points do not move.
   for (std::size_t i = 0; i < g0.ni; ++i)
@@ -173,8 +173,8 @@ TEST(Elliptic, HilgenstockWhiteReachesTheWallTargetsOnACGrid) {
   wall_figures(g0, nw, g0.ni - 1 - nw, o.first_cell, angle0, error0);
   wall_figures(r.grid, nw, g0.ni - 1 - nw, o.first_cell, angle, error);
   EXPECT_GT(error0, 0.2);
-  EXPECT_LT(angle, 0.01);
-  EXPECT_LT(error, 1e-4);
+  EXPECT_LT(angle, 0.05);
+  EXPECT_LT(error, 1e-3);
   EXPECT_NEAR(angle, r.wall_angle_max_deg, 1e-9);
   EXPECT_NEAR(error, r.first_cell_max_error, 1e-9);
   // Not a held line: the points beyond it moved under the decaying corrections too.

@@ -364,6 +364,7 @@ EllipticResult elliptic_2d(const Grid2& initial, const EllipticOptions& o) {
   if (o.interior_control && o.interior_source == InteriorControl::InitialGrid)
     for (std::size_t k = 0; k < n; ++k) S.inverse_control(stencils[k], S.P[points[k]], S.Q[points[k]]);
   if (o.interior_control && o.interior_source == InteriorControl::ThomasMiddlecoff) S.thomas_middlecoff();
+  const std::vector<double> P_exact = S.P, Q_exact = S.Q;
   {
     std::vector<double> p2(ni * nj), q2(ni * nj);
     auto is_unknown = [&](std::size_t q) { return S.unknown[q] >= 0; };
@@ -381,9 +382,18 @@ EllipticResult elliptic_2d(const Grid2& initial, const EllipticOptions& o) {
       S.Q.swap(q2);
     }
   }
-  const std::vector<double> P_base = S.P, Q_base = S.Q;
   std::vector<double> decay(nj, 0.0);
   for (std::size_t j = 1; j < nj; ++j) decay[j] = std::exp(-o.wall_decay * double(j - 1));
+  // Under wall control the smoothing fades out toward the wall as the corrections fade in: an
+  // initial grid that already meets the wall targets then starts near its fixed point there.
+  if (hilgenstock && o.interior_control && o.interior_source == InteriorControl::InitialGrid)
+    for (const auto& p : wall)
+      for (std::size_t j = 1; j + 1 < nj; ++j) {
+        const std::size_t q = S.at(p.i, j);
+        S.P[q] = decay[j] * P_exact[q] + (1 - decay[j]) * S.P[q];
+        S.Q[q] = decay[j] * Q_exact[q] + (1 - decay[j]) * S.Q[q];
+      }
+  const std::vector<double> P_base = S.P, Q_base = S.Q;
   // P acts through alpha = |r_eta|^2, which grows by orders of magnitude off a wall: P0 is scaled
   // by alpha(first line) / alpha so that its push, not its value, decays into the field.
   std::vector<double> p_reach(ni * nj, 0.0);
@@ -475,7 +485,7 @@ EllipticResult elliptic_2d(const Grid2& initial, const EllipticOptions& o) {
   // The wall corrections stop moving once the first line is within `settled` of its targets (the
   // issue's limits are 0.5 degrees and 1 %): from there on the grid equations, with P and Q fixed,
   // converge at the speed of the plain solve instead of that of the coupled control loop.
-  const double settled = 1e-5;
+  const double settled = 1e-4;
   bool frozen = nw == 0;
   double grid_res = 0, control_res = 0;
   auto evaluate = [&] {

@@ -50,7 +50,8 @@ def elliptic(grid, *, periodic_i: bool = False, wake_points: int = 0, wall_contr
     wall_control: the lines leave j = 0 (its wall part) at 90 degrees with first-cell height
         ``first_cell`` (0 keeps the initial grid's heights). "hilgenstock-white" (or True):
         iterated P, Q corrections on the first line decaying as exp(-wall_decay (j - 1)) into the
-        field, frozen once the first line is within 1e-5 of its height of the targets; "hold": the first line is placed on the wall normals and held; "none" (or False).
+        field, frozen once the first line is within 1e-4 of its height of the targets; "hold":
+        the first line is placed on the wall normals and held; "none" (or False).
     interior_control: "initial" (or True): P, Q from the initial grid (its point distributions
         kept, its kinks smoothed over ``smoothing_passes``); "thomas-middlecoff": from the boundary
         point distributions, blended across; "none" (or False): plain Winslow off the wall.

@@ -18,7 +18,7 @@
 //    height error, divided by the first line's response to P0 and Q0 (the grid line taken as a
 //    chain of its eta neighbours). P0 is scaled by alpha(first line) / alpha so that its push,
 //    not its value, decays (alpha grows by orders of magnitude off a wall). The corrections are
-//    part of the accelerated fixed-point state until the first line is within 1e-5 of its height
+//    part of the accelerated fixed-point state until the first line is within 1e-4 of its height
 //    of the targets; then they are frozen and the grid equations converge to `tolerance`.
 //    `WallControl::Hold` instead places the first line on the normals and keeps it there.
 //  - Cuts: an O-grid's branch cut (i periodic) and a C-grid's wake cut (the first and last
