@@ -39,6 +39,7 @@ add_library(meshloom SHARED
   src/image/fuzzy_connectedness.cpp
   src/structured/elliptic.cpp
   src/structured/elliptic_3d.cpp
+  src/structured/line_multigrid.cpp
 )
 add_library(meshloom::meshloom ALIAS meshloom)
 set_target_properties(meshloom PROPERTIES
