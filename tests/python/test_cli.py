@@ -84,15 +84,30 @@ def test_quality_of_a_truncated_file_is_an_error(tmp_path, capsys):
 def test_demo_writes_every_case(tmp_path):
     assert main(["demo", "-o", str(tmp_path)]) == 0
     summary = (tmp_path / "summary.md").read_text()
-    for case in ("two-ellipses", "triangle", "annulus", "pseudo-rectangular", "curved-box", "channel",
-                 "naca0012-C", "naca4415-O", "cascade-6412", "layers-ellipse", "layers-corner", "layers-naca0012"):
+    grids = ("two-ellipses", "triangle", "annulus", "pseudo-rectangular", "curved-box", "sphere-band", "wing",
+             "elliptic-cube", "elliptic-cylinder", "elliptic-sphere", "elliptic-annulus-2d", "elliptic-annulus-3d",
+             "channel", "naca0012-C", "naca0012-C-elliptic", "naca0012-C-layers", "naca4415-O", "naca0012-blunt-C",
+             "naca2412-H", "cascade-6412", "cascade-6412-O", "cascade-6412-C", "layers-ellipse", "layers-corner",
+             "layers-naca0012")
+    for case in grids:
         assert f"| {case} |" in summary
         assert (tmp_path / f"{case}.png").read_bytes()[:8] == PNG
         assert (tmp_path / f"{case}.x").exists()
     for case in ("two-ellipses", "triangle", "annulus", "pseudo-rectangular", "curved-box", "channel"):
         assert (tmp_path / f"{case}-quality.txt").exists()
-    rows = [line.split("|") for line in summary.splitlines() if line.startswith("| ") and "points" not in line]
-    assert all(int(r[3]) == 0 for r in rows)  # no folded cells anywhere
+    grid_table, vessel_table = summary.split("| vessel case |")
+    rows = [line.split("|") for line in grid_table.splitlines() if line.startswith("| ") and "points" not in line]
+    assert len(rows) == len(grids) and all(int(r[3]) == 0 for r in rows)  # no folded cells anywhere
+    vessels = [line.split("|") for line in vessel_table.splitlines()[2:] if line.startswith("| ")]
+    assert [r[1].strip() for r in vessels] == ["vessel-tree", "vessel-kissing"]
+    assert all(int(r[3]) == 0 for r in vessels)  # genus 0: the kissing branches were separated
+    for case in ("vessel-tree", "vessel-kissing"):
+        assert (tmp_path / f"{case}.png").read_bytes()[:8] == PNG
+        assert (tmp_path / f"{case}-mip.png").read_bytes()[:8] == PNG
+        report = json.loads((tmp_path / f"{case}-report.json").read_text())
+        assert report["closed_manifold"] and report["genus"] == 0 and report["components"] == 1
+        assert report["distance_to_truth"]["rms_voxel"] < 0.3
+        assert (tmp_path / f"{case}.vtp").exists() and (tmp_path / f"{case}-image.truth.json").exists()
     assert Path(tmp_path / "curved-box.vts").exists() and Path(tmp_path / "channel.vtm").exists()
     report = json.loads((tmp_path / "naca0012-C-report.json").read_text())
     assert report["wall_orthogonality_max_deviation_deg"] < 0.5 and report["max_skew_deg"] < 8
