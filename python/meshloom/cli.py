@@ -203,6 +203,8 @@ def cmd_phantom(args) -> int:
     image, truth = phantom.write(out)
     print(f"wrote {image}: {phantom.volume} ({phantom.truth.info['seconds']:.1f} s)")
     print(f"wrote {truth}: {phantom.truth}")
+    x, y, z = phantom.truth.seed_point
+    print(f"seed point in the root vessel (the ostium), mm: --seed {x:.6g} {y:.6g} {z:.6g}")
     return 0
 
 

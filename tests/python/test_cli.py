@@ -200,7 +200,10 @@ def test_phantom_command_writes_image_and_truth(tmp_path, capsys):
     assert volume.size == (64, 72, 56) and volume.spacing == pytest.approx((0.4, 0.4, 0.5))
     truth = read_truth(tmp_path / "phantom.truth.json")
     assert truth.kind == "kissing" and truth.info["seed"] == 3 and truth.info["noise"] == 0.02
-    assert "phantom.truth.json" in capsys.readouterr().out
+    out_text = capsys.readouterr().out
+    assert "phantom.truth.json" in out_text
+    x, y, z = (float(v) for v in out_text.split("--seed ")[1].split()[:3])
+    assert np.allclose([x, y, z], truth.seed_point, atol=1e-4)  # printed for the segment/surface commands
     assert main(["volume-info", str(out), "--json"]) == 0
     info = json.loads(capsys.readouterr().out)
     assert info["size_ijk"] == [64, 72, 56] and info["spacing_mm"] == pytest.approx([0.4, 0.4, 0.5])
