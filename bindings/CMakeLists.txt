@@ -12,6 +12,7 @@ pybind11_add_module(_core MODULE
   structured/domain_vertex.cpp
   structured/hyperbolic.cpp
   structured/hyperbolic_3d.cpp
+  image/voxels.cpp
   image/marching_tetrahedra.cpp
   image/region_growing.cpp
   image/boundary_points.cpp

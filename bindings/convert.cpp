@@ -59,12 +59,6 @@ std::vector<double> to_vector(const py::handle& array, const std::string& what) 
   return std::vector<double>(a.data(), a.data() + a.size());
 }
 
-py::array_t<double> adopt(std::vector<double>&& data, std::vector<py::ssize_t> shape) {
-  auto* owned = new std::vector<double>(std::move(data));
-  py::capsule owner(owned, [](void* p) { delete static_cast<std::vector<double>*>(p); });
-  return py::array_t<double>(shape, owned->data(), owner);
-}
-
 py::array_t<double> to_numpy(structured::Grid2&& grid) {
   return adopt(std::move(grid.xyz), {py::ssize_t(grid.ni), py::ssize_t(grid.nj), py::ssize_t(grid.dim)});
 }

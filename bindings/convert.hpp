@@ -36,7 +36,12 @@ std::string shape_text(const py::array& a);
 std::vector<double> to_vector(const py::handle& array, const std::string& what);
 
 // Owned buffers handed to numpy without a copy.
-py::array_t<double> adopt(std::vector<double>&& data, std::vector<py::ssize_t> shape);
+template <class T>
+py::array_t<T> adopt(std::vector<T>&& data, std::vector<py::ssize_t> shape) {
+  auto* owned = new std::vector<T>(std::move(data));
+  py::capsule owner(owned, [](void* p) { delete static_cast<std::vector<T>*>(p); });
+  return py::array_t<T>(shape, owned->data(), owner);
+}
 py::array_t<double> to_numpy(structured::Grid2&& grid);
 py::array_t<double> to_numpy(structured::Grid3&& grid);
 py::array_t<double> to_numpy(structured::Points&& points);

@@ -2,6 +2,7 @@
 #include <pybind11/stl.h>
 
 #include "convert.hpp"
+#include "image/voxels.hpp"
 #include "meshloom/errors.hpp"
 #include "meshloom/image/loop_removal.hpp"
 #include "meshloom/image/skeleton.hpp"
@@ -17,29 +18,6 @@ std::vector<std::uint8_t> mask_bytes(const py::array& mask, image::VoxelIndex& s
   if (!a) throw InputError("the mask must be a uint8 array");
   size = {std::size_t(mask.shape(2)), std::size_t(mask.shape(1)), std::size_t(mask.shape(0))};
   return std::vector<std::uint8_t>(a.data(), a.data() + a.size());
-}
-
-py::array_t<std::uint8_t> adopt_mask(std::vector<std::uint8_t>&& mask, const image::VoxelIndex& n) {
-  auto* owned = new std::vector<std::uint8_t>(std::move(mask));
-  py::capsule free_when_done(owned, [](void* p) { delete static_cast<std::vector<std::uint8_t>*>(p); });
-  return py::array_t<std::uint8_t>({py::ssize_t(n[2]), py::ssize_t(n[1]), py::ssize_t(n[0])}, owned->data(),
-                                   free_when_done);
-}
-
-std::vector<image::VoxelIndex> voxel_list(const py::array& points, const std::string& what) {
-  auto a = py::array_t<std::int64_t, py::array::c_style | py::array::forcecast>::ensure(points);
-  if (!a || a.ndim() != 2 || a.shape(1) != 3)
-    throw InputError(what + " must be an (n, 3) array of voxel indices (i, j, k), got " + shape_text(points));
-  std::vector<image::VoxelIndex> out(std::size_t(a.shape(0)));
-  for (std::size_t s = 0; s < out.size(); ++s)
-    for (int c = 0; c < 3; ++c) {
-      const std::int64_t v = a.at(py::ssize_t(s), c);
-      if (v < 0)
-        throw InputError(what + " " + std::to_string(s) + " has a negative voxel index " + std::to_string(v) +
-                         ": it is outside the volume");
-      out[s][c] = std::size_t(v);
-    }
-  return out;
 }
 
 py::dict topology_dict(const image::MaskTopology& t) {
@@ -88,10 +66,10 @@ void bind_loop_removal(py::module_& m) {
     image::VoxelGeometry g;
     auto bytes = mask_bytes(mask, g.size);
     g.spacing = spacing;
-    const auto seed_voxels = voxel_list(seeds, "seed");
+    const auto seed_voxels = voxel_indices(seeds, "seed");
     image::LoopRemovalOptions options;
     options.keep_all_rings = keep_all_rings;
-    options.keep_rings = voxel_list(keep_rings, "ring to keep");
+    options.keep_rings = voxel_indices(keep_rings, "ring to keep");
     options.skeleton = skeleton;
     auto cb = python_progress(progress);
     image::LoopRemovalResult r;

@@ -1,41 +1,12 @@
 #include <pybind11/stl.h>
 
 #include "convert.hpp"
+#include "image/voxels.hpp"
 #include "meshloom/errors.hpp"
 #include "meshloom/image/region_growing.hpp"
 
 namespace meshloom::bindings {
 namespace {
-
-// The mask's bytes handed to numpy without a copy, as a [k, j, i] uint8 array.
-py::array_t<std::uint8_t> adopt_mask(std::vector<std::uint8_t>&& mask, const image::VoxelIndex& n) {
-  auto* owned = new std::vector<std::uint8_t>(std::move(mask));
-  py::capsule free_when_done(owned, [](void* p) { delete static_cast<std::vector<std::uint8_t>*>(p); });
-  return py::array_t<std::uint8_t>({py::ssize_t(n[2]), py::ssize_t(n[1]), py::ssize_t(n[0])}, owned->data(),
-                                   free_when_done);
-}
-
-std::vector<image::VoxelIndex> to_voxels(const py::array& seeds, const std::string& what) {
-  auto a = py::array_t<std::int64_t, py::array::c_style | py::array::forcecast>::ensure(seeds);
-  if (!a || a.ndim() != 2 || a.shape(1) != 3)
-    throw InputError(what + " must be an (n, 3) array of voxel indices (i, j, k), got " + shape_text(seeds));
-  std::vector<image::VoxelIndex> out(std::size_t(a.shape(0)));
-  for (std::size_t s = 0; s < out.size(); ++s)
-    for (int c = 0; c < 3; ++c) {
-      const std::int64_t v = a.at(py::ssize_t(s), c);
-      // Negative indices are outside the volume; say so in the C++ words rather than wrap around.
-      if (v < 0)
-        throw InputError(what + " " + std::to_string(s) + " has a negative voxel index " + std::to_string(v) +
-                         ": it is outside the volume");
-      out[s][c] = std::size_t(v);
-    }
-  return out;
-}
-
-image::VoxelIndex size_of(const py::array& values) {
-  if (values.ndim() != 3) throw InputError("the volume must be a 3-D array indexed [k, j, i], got " + shape_text(values));
-  return {std::size_t(values.shape(2)), std::size_t(values.shape(1)), std::size_t(values.shape(0))};
-}
 
 template <class T>
 std::vector<std::uint8_t> grow(const py::array& values, const image::VoxelGeometry& g,
@@ -53,9 +24,9 @@ void bind_region_growing(py::module_& m) {
   m.def("connected_threshold", [](const py::array& values, std::array<double, 3> spacing, const py::array& seeds,
                                   double lower, double upper, py::object progress) {
     image::VoxelGeometry g;
-    g.size = size_of(values);
+    g.size = volume_size(values);
     g.spacing = spacing;
-    const auto voxels = to_voxels(seeds, "seed");
+    const auto voxels = voxel_indices(seeds, "seed");
     auto cb = python_progress(progress);
     const char kind = values.dtype().kind();
     std::vector<std::uint8_t> mask;
@@ -70,10 +41,10 @@ void bind_region_growing(py::module_& m) {
      "indices i, j, k), after the edge/vertex-contact post-check.");
 
   m.def("remove_diagonal_contacts", [](const py::array& mask, const py::array& keep) {
-    const auto n = size_of(mask);
+    const auto n = volume_size(mask);
     auto a = py::array_t<std::uint8_t, py::array::c_style | py::array::forcecast>::ensure(mask);
     std::vector<std::uint8_t> m(a.data(), a.data() + a.size());
-    const auto voxels = to_voxels(keep, "voxel to keep");
+    const auto voxels = voxel_indices(keep, "voxel to keep");
     std::size_t changed;
     {
       py::gil_scoped_release release;

@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "internal/anderson.hpp"
 #include "meshloom/errors.hpp"
 #include "structured/line_multigrid.hpp"
 
@@ -469,7 +470,7 @@ EllipticResult elliptic_2d(const Grid2& initial, const EllipticOptions& o) {
     }
     S.sync_copies();
   };
-  Eigen::VectorXd u(m2), f(m2), g(m2), f_prev(m2), g_prev(m2);
+  Eigen::VectorXd u(m2), f(m2);
   for (std::size_t k = 0; k < n; ++k) {
     u(Eigen::Index(k)) = S.x[points[k]];
     u(Eigen::Index(k + n)) = S.y[points[k]];
@@ -617,8 +618,7 @@ EllipticResult elliptic_2d(const Grid2& initial, const EllipticOptions& o) {
   // Anderson acceleration of the fixed-point map u -> u + f(u) (f: the Picard correction
   // A^{-1}(-r) and the control updates) over the last few steps: Picard alone contracts by only
   // ~0.75 per step here (the coefficients lag the grid).
-  const int depth = 6;
-  std::vector<Eigen::VectorXd> dF, dG;
+  meshloom::internal::AndersonMixer anderson(6);
   bool refactor = true;
   double best = res;
   int it = 0, best_it = 0;
@@ -637,32 +637,14 @@ EllipticResult elliptic_2d(const Grid2& initial, const EllipticOptions& o) {
       f(Eigen::Index(k)) = -step(Eigen::Index(k), 0);
       f(Eigen::Index(k + n)) = -step(Eigen::Index(k), 1);
     }
-    g = u + f;
-    if (it > 0) {
-      dF.push_back(f - f_prev);
-      dG.push_back(g - g_prev);
-      if (int(dF.size()) > depth) {
-        dF.erase(dF.begin());
-        dG.erase(dG.begin());
-      }
-    }
-    f_prev = f;
-    g_prev = g;
-    Eigen::VectorXd next_u = g;
-    if (!dF.empty()) {
-      Eigen::MatrixXd F(m2, Eigen::Index(dF.size()));
-      for (std::size_t c = 0; c < dF.size(); ++c) F.col(Eigen::Index(c)) = dF[c];
-      const Eigen::VectorXd gamma = (F.transpose() * F).ldlt().solve(F.transpose() * f);
-      for (std::size_t c = 0; c < dG.size(); ++c) next_u -= gamma(Eigen::Index(c)) * dG[c];
-    }
+    Eigen::VectorXd next_u = anderson.next(u, f);
     set_state(next_u);
     std::size_t fi, fj;
     double omega = 1;
     if (S.folded(sign, fi, fj)) {
       // Accelerated or full steps that fold a cell are replaced by damped plain steps, of the
       // direct solver if multigrid made them (its inexact solves are the likelier culprit).
-      dF.clear();
-      dG.clear();
+      anderson.forget();
       if (use_multigrid) {
         use_multigrid = false;
         set_state(u);
@@ -705,8 +687,7 @@ EllipticResult elliptic_2d(const Grid2& initial, const EllipticOptions& o) {
     if (freeze || !(next < 5 * res) || it - best_it > 12 || omega < 1) {
       best_it = it;
       refactor = true;
-      dF.clear();
-      dG.clear();
+      anderson.forget();
     }
     res = next;
     progress.update(std::size_t(it + 1));

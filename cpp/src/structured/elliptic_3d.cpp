@@ -13,6 +13,7 @@
 #include <utility>
 #include <vector>
 
+#include "internal/anderson.hpp"
 #include "internal/box_multigrid.hpp"
 #include "meshloom/errors.hpp"
 
@@ -362,10 +363,9 @@ Elliptic3dResult elliptic_3d(const Grid3& initial, const Elliptic3dOptions& o) {
   };
 
   // Anderson acceleration of the fixed-point map u -> u + A^{-1}(-r(u)), as in 2-D.
-  const int depth = 6;
   const Eigen::Index m3 = Eigen::Index(3 * n);
-  Eigen::VectorXd u(m3), f(m3), g(m3), f_prev(m3), g_prev(m3);
-  std::vector<Eigen::VectorXd> dF, dG;
+  Eigen::VectorXd u(m3), f(m3);
+  meshloom::internal::AndersonMixer anderson(6);
   for (std::size_t k = 0; k < n; ++k)
     for (int x = 0; x < 3; ++x) u(Eigen::Index(k + std::size_t(x) * n)) = S.p[points[k]][std::size_t(x)];
   auto set_grid = [&](const Eigen::VectorXd& v) {
@@ -419,31 +419,13 @@ Elliptic3dResult elliptic_3d(const Grid3& initial, const Elliptic3dOptions& o) {
       result.linear_iterations += counts[x];
       f.segment(Eigen::Index(std::size_t(x) * n), Eigen::Index(n)) = step[std::size_t(x)];
     }
-    g = u + f;
-    if (it > 0) {
-      dF.push_back(f - f_prev);
-      dG.push_back(g - g_prev);
-      if (int(dF.size()) > depth) {
-        dF.erase(dF.begin());
-        dG.erase(dG.begin());
-      }
-    }
-    f_prev = f;
-    g_prev = g;
-    Eigen::VectorXd next_u = g;
-    if (!dF.empty()) {
-      Eigen::MatrixXd F(m3, Eigen::Index(dF.size()));
-      for (std::size_t c = 0; c < dF.size(); ++c) F.col(Eigen::Index(c)) = dF[c];
-      const Eigen::VectorXd gamma = (F.transpose() * F).ldlt().solve(F.transpose() * f);
-      for (std::size_t c = 0; c < dG.size(); ++c) next_u -= gamma(Eigen::Index(c)) * dG[c];
-    }
+    Eigen::VectorXd next_u = anderson.next(u, f);
     set_grid(next_u);
     std::array<std::size_t, 3> cell;
     double omega = 1;
     if (S.folded(sign, cell)) {
       // Accelerated or full steps that fold a cell are replaced by damped plain steps.
-      dF.clear();
-      dG.clear();
+      anderson.forget();
       for (int tries = 0;; ++tries) {
         next_u = u + omega * f;
         set_grid(next_u);
@@ -469,8 +451,7 @@ Elliptic3dResult elliptic_3d(const Grid3& initial, const Elliptic3dOptions& o) {
     if (!(next < 5 * res) || it - best_it > 12 || omega < 1 || since_build >= 8) {
       best_it = it;
       rebuild = true;
-      dF.clear();
-      dG.clear();
+      anderson.forget();
     }
     res = next;
     report(res);

@@ -27,7 +27,7 @@ import numpy as np
 from .._core import InputError
 from .._core import image as _image
 from ..progress import ProgressArg, progress_callback
-from .segment import _otsu, connected_threshold, seed_voxels
+from .segment import _otsu, connected_threshold, seed_ball_values, seed_voxels
 from .volume import Volume
 
 __all__ = ["fuzzy_connectedness", "fuzzy_connectivity", "estimate_fuzzy_affinity"]
@@ -53,27 +53,9 @@ def estimate_fuzzy_affinity(volume: Volume, seeds, radius_mm: float = 5.0, *,
     of the seeds (see the module docstring); side is +1 for bright seeds, -1 for dark ones. InputError
     when that ball is uniform or the seeds straddle Otsu's split."""
     volume = _volume(volume)
-    if not (np.isfinite(radius_mm) and radius_mm > 0):
-        raise InputError(f"radius_mm must be positive, got {radius_mm}")
     ijk = seed_voxels(volume, seeds, seeds_in)
-    size = np.asarray(volume.size)
-    if np.any(ijk < 0) or np.any(ijk >= size):
-        raise InputError(f"a seed lies outside the volume of {' x '.join(map(str, volume.size))} voxels")
     data = np.asarray(volume.data)
-    spacing = np.asarray(volume.spacing, dtype=np.float64)
-    reach = np.ceil(radius_mm / spacing).astype(int)
-    pooled = []
-    for s in ijk:
-        lo, hi = np.maximum(s - reach, 0), np.minimum(s + reach + 1, size)
-        block = data[lo[2]:hi[2], lo[1]:hi[1], lo[0]:hi[0]]
-        k, j, i = np.meshgrid(*[(np.arange(lo[a], hi[a]) - s[a]) * spacing[a] for a in (2, 1, 0)], indexing="ij")
-        pooled.append(block[i * i + j * j + k * k <= radius_mm ** 2].astype(np.float64))
-    values = np.concatenate(pooled)
-    if not np.all(np.isfinite(values)):
-        raise InputError("the neighbourhood of the seeds has non-finite voxels")
-    if values.max() == values.min():
-        raise InputError(f"the image is uniform ({values.min():g}) within {radius_mm:g} mm of the seeds: "
-                         "enlarge radius_mm or give mean/sigma")
+    values = seed_ball_values(volume, ijk, radius_mm, "give mean/sigma")
     split = _otsu(values)
     high, low = values[values > split].mean(), values[values <= split].mean()
     seed_values = data[ijk[:, 2], ijk[:, 1], ijk[:, 0]].astype(np.float64)

@@ -53,23 +53,12 @@ def _otsu(values: np.ndarray) -> float:
     return float(edges[1:-1][int(np.argmax(between))])
 
 
-def estimate_thresholds(volume: Volume, seeds, radius_mm: float = 5.0, *,
-                        seeds_in: str = "physical") -> tuple[float, float]:
-    """(lower, upper) for :func:`connected_threshold`, estimated from the image around the seeds.
-
-    The voxels within ``radius_mm`` (mm, physical distance) of every seed are pooled; the ball should
-    be larger than the vessel so that it holds both vessel and background. Otsu's method splits that
-    neighbourhood's histogram into background and vessel at the value that maximises the variance
-    between the two classes; the threshold is then put half-way between the two class means, which
-    for partial-volume voxels is the 50 % iso-level of the vessel/background contrast (Otsu's own
-    split drifts toward the smaller class when, as usual, the ball holds far more background). The
-    seeds' side of the split is the object: bright seeds give ``(threshold, +inf)``, dark seeds
-    ``(-inf, threshold)``. InputError when the neighbourhood is uniform (no boundary
-    inside the ball: enlarge ``radius_mm`` or give the thresholds) or the seeds straddle the split.
-    """
+def seed_ball_values(volume: Volume, ijk: np.ndarray, radius_mm: float, instead: str) -> np.ndarray:
+    """float64 values of the voxels within ``radius_mm`` mm of any seed (voxel indices (n, 3)),
+    pooled. InputError for a bad radius, a seed outside the volume, non-finite voxels, or a uniform
+    neighbourhood (the message ends with what to do ``instead``)."""
     if not (np.isfinite(radius_mm) and radius_mm > 0):
         raise InputError(f"radius_mm must be positive, got {radius_mm}")
-    ijk = seed_voxels(volume, seeds, seeds_in)
     data = np.asarray(volume.data)
     size = np.asarray(volume.size)
     if np.any(ijk < 0) or np.any(ijk >= size):
@@ -87,7 +76,27 @@ def estimate_thresholds(volume: Volume, seeds, radius_mm: float = 5.0, *,
         raise InputError("the neighbourhood of the seeds has non-finite voxels")
     if values.max() == values.min():
         raise InputError(f"the image is uniform ({values.min():g}) within {radius_mm:g} mm of the seeds: "
-                         "enlarge radius_mm or give lower/upper")
+                         f"enlarge radius_mm or {instead}")
+    return values
+
+
+def estimate_thresholds(volume: Volume, seeds, radius_mm: float = 5.0, *,
+                        seeds_in: str = "physical") -> tuple[float, float]:
+    """(lower, upper) for :func:`connected_threshold`, estimated from the image around the seeds.
+
+    The voxels within ``radius_mm`` (mm, physical distance) of every seed are pooled; the ball should
+    be larger than the vessel so that it holds both vessel and background. Otsu's method splits that
+    neighbourhood's histogram into background and vessel at the value that maximises the variance
+    between the two classes; the threshold is then put half-way between the two class means, which
+    for partial-volume voxels is the 50 % iso-level of the vessel/background contrast (Otsu's own
+    split drifts toward the smaller class when, as usual, the ball holds far more background). The
+    seeds' side of the split is the object: bright seeds give ``(threshold, +inf)``, dark seeds
+    ``(-inf, threshold)``. InputError when the neighbourhood is uniform (no boundary
+    inside the ball: enlarge ``radius_mm`` or give the thresholds) or the seeds straddle the split.
+    """
+    ijk = seed_voxels(volume, seeds, seeds_in)
+    data = np.asarray(volume.data)
+    values = seed_ball_values(volume, ijk, radius_mm, "give lower/upper")
     split = _otsu(values)
     threshold = float((values[values <= split].mean() + values[values > split].mean()) / 2)
     seed_values = data[ijk[:, 2], ijk[:, 1], ijk[:, 0]].astype(np.float64)
