@@ -231,14 +231,23 @@ def _add_seed_arguments(p) -> None:
 def cmd_surface(args) -> int:
     import json
 
-    from .image.io import read_volume, write_volume
+    from .image.io import read_volume, volume_format, write_volume
     from .image.phantom import read_truth, truth_path
     from .image.vessel import extract_vessel_surface
     from .io.surfaces import SURFACE_EXTENSIONS, write_surface
 
+    # Every output is checked before the work, not after it.
     out = Path(args.output)
-    if out.suffix.lower() not in SURFACE_EXTENSIONS:  # say so before the work, not after
+    if out.suffix.lower() not in SURFACE_EXTENSIONS:
         raise InputError(f"cannot write a surface as {out.suffix!r}: use one of {', '.join(SURFACE_EXTENSIONS)}")
+    if args.mask:
+        volume_format(args.mask)  # InputError for an extension no volume format has
+    if args.no_loop_removal and (args.keep_rings or args.keep_ring):
+        raise InputError("--keep-rings and --keep-ring go with loop removal, not with --no-loop-removal")
+    stem = out.with_suffix("")
+    report_path = Path(args.report) if args.report else stem.with_name(stem.name + "-report.json")
+    for path in [out, report_path] + ([Path(args.mask)] if args.mask else []):
+        path.parent.mkdir(parents=True, exist_ok=True)
     volume = read_volume(args.image)
     seeds, seeds_in = _seeds(args)
     truth = None
@@ -255,10 +264,7 @@ def cmd_surface(args) -> int:
                                     keep_rings=True if args.keep_rings else (args.keep_ring or False),
                                     smoothing_mm=args.smoothing, truth=truth,
                                     progress=None)
-    out.parent.mkdir(parents=True, exist_ok=True)
     write_surface(out, result.surface)
-    stem = out.with_suffix("")
-    report_path = Path(args.report) if args.report else stem.with_name(stem.name + "-report.json")
     report = result.report()
     if args.mask:
         write_volume(args.mask, result.mask)
@@ -270,7 +276,7 @@ def cmd_surface(args) -> int:
         plot_mip(volume, mip, mask=result.mask)
         render_surface(result.surface, picture)
         report["pictures"] = [str(mip), str(picture)]
-    report_path.write_text(json.dumps(report, indent=2, default=float) + "\n")
+    report_path.write_text(json.dumps(report, indent=2, default=float, allow_nan=False) + "\n")
     print(result)
     print(f"wrote {out} and {report_path}")
     return 0
@@ -388,7 +394,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.set_defaults(func=cmd_plot)
 
     p = sub.add_parser("example", help="build one of the lecture examples",
-                       description="Build an example grid of lectures 3.1-3.2 and write it.")
+                       description="Build an example grid (lectures 3.1-3.4: TFI, algebraic maps, successive layers, 3-D hyperbolic marching, 2-D and 3-D elliptic smoothing) and write it.")
     p.add_argument("name", choices=sorted(ALL))
     p.add_argument("-o", "--output", required=True, help="grid file to write (.x, .vts, .vtm)")
     p.add_argument("--format", choices=sorted(_FORMATS))

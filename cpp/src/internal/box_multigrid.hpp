@@ -97,7 +97,8 @@ public:
   std::size_t levels() const { return levels_.size(); }
 
   // Solves A x = b to `tolerance` relative to |b| (x is the starting guess); `tick` is called
-  // once per iteration (progress, cancellation). Returns the iteration count.
+  // once per iteration (progress, cancellation). Returns the iteration count, or -1 (x zeroed)
+  // when the iteration broke down with non-finite values.
   int bicgstab(const Vector& b, Vector& x, double tolerance, int max_iterations,
                const std::function<void()>& tick) const {
     const Matrix& A = levels_.front().A;
@@ -131,10 +132,17 @@ public:
       }
       vcycle(0, s, z);
       t = A * z;
-      omega = t.dot(s) / t.dot(t);
+      const double tt = t.dot(t);
+      omega = tt > 0 ? t.dot(s) / tt : 0;
       x += alpha * y + omega * z;
       r = s - omega * t;
       rho = rho1;
+      // A breakdown (r0.v = 0) or an overflow leaves non-finite values: stop rather than hand
+      // them to the caller, whose outer iteration then sees an unconverged, finite step.
+      if (!std::isfinite(alpha) || !std::isfinite(omega) || !std::isfinite(r.squaredNorm())) {
+        x.setZero();
+        return -1;
+      }
     }
     return it;
   }

@@ -416,6 +416,9 @@ Elliptic3dResult elliptic_3d(const Grid3& initial, const Elliptic3dOptions& o) {
       for (int x = 0; x < 3; ++x) solve(x, tick);
     }
     for (int x = 0; x < 3; ++x) {
+      if (counts[x] < 0)
+        throw MeshingError("elliptic_3d: the linear solve broke down at iteration " + std::to_string(it + 1) +
+                           " (non-finite values); the initial grid may be nearly degenerate");
       result.linear_iterations += counts[x];
       f.segment(Eigen::Index(std::size_t(x) * n), Eigen::Index(n)) = step[std::size_t(x)];
     }

@@ -120,8 +120,10 @@ void check_inputs(const Grid2& surface, const Hyperbolic3dOptions& o) {
   const PatchEdge edges[2][2] = {{o.i_min, o.i_max}, {o.j_min, o.j_max}};
   for (int d = 0; d < 2; ++d) {
     const char* name = d ? "j" : "i";
+    // Edge points step with their inner neighbour, so an open direction needs an interior point.
+    require(n[d] >= 3, std::string("hyperbolic_3d needs at least 3 surface points in ") + name + ", got " +
+                           std::to_string(n[d]));
     if (periodic[d]) {
-      require(n[d] >= 3, std::string("a surface periodic in ") + name + " needs at least 3 points in " + name);
       require(edges[d][0] == PatchEdge::Free && edges[d][1] == PatchEdge::Free,
               std::string("the surface is periodic in ") + name + ": its " + name +
                   " edges cannot have plane conditions");

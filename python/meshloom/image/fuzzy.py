@@ -71,13 +71,12 @@ def estimate_fuzzy_affinity(volume: Volume, seeds, radius_mm: float = 5.0, *,
 
 
 def _affinity(volume, ijk, mean, sigma, homogeneity_sigma, side, radius_mm):
-    if mean is None or sigma is None or homogeneity_sigma is None:
+    if mean is None or sigma is None or homogeneity_sigma is None or side is None:
         est = estimate_fuzzy_affinity(volume, ijk, radius_mm, seeds_in="voxel")
         mean = est[0] if mean is None else mean
         sigma = est[1] if sigma is None else sigma
         homogeneity_sigma = est[2] if homogeneity_sigma is None else homogeneity_sigma
         side = est[3] if side is None else side
-    side = 0 if side is None else side
     if side not in (-1, 0, 1):
         raise InputError(f"side must be -1, 0 or +1, got {side!r}")
     for name, v in (("mean", mean), ("sigma", sigma), ("homogeneity_sigma", homogeneity_sigma)):

@@ -47,6 +47,17 @@ def mask_field(volume: Volume, mask: Volume, iso: float, bright: bool = True) ->
     return np.where(inside, np.maximum(field, level + margin), np.minimum(field, level - margin))
 
 
+def _is_bright(volume: Volume, mask: Volume) -> bool:
+    """Whether the segmented vessel is brighter than the voxels just outside it (a band of
+    thresholds says nothing about which side of it the background lies on)."""
+    from scipy import ndimage
+
+    inside = np.asarray(mask.data) != 0
+    shell = ndimage.binary_dilation(inside) & ~inside
+    image = np.asarray(volume.data)
+    return bool(not shell.any() or np.median(image[inside]) >= np.median(image[shell]))
+
+
 @dataclass
 class VesselSurface:
     """A vessel surface with the segmentation it came from and what happened on the way."""
@@ -72,7 +83,8 @@ class VesselSurface:
             "enclosed_volume_mm3": s.volume(), "area_mm2": s.area(),
             "mask_voxels": int(np.count_nonzero(self.mask.data)),
             "mask_volume_mm3": float(np.count_nonzero(self.mask.data)) * voxel_volume,
-            "thresholds": [float(v) for v in self.thresholds], "iso": float(self.iso),
+            # Unbounded sides as null: JSON has no infinity.
+            "thresholds": [float(v) if np.isfinite(v) else None for v in self.thresholds], "iso": float(self.iso),
             "seeds_ijk": self.seeds_ijk.tolist(), "seconds": dict(self.seconds),
         }
         report["loops"] = None if self.loops is None else self.loops.report()
@@ -87,7 +99,7 @@ class VesselSurface:
                  f"  closed 2-manifold: {r['closed_manifold']}, consistently oriented: {r['consistently_oriented']}",
                  f"  enclosed volume {r['enclosed_volume_mm3']:.1f} mm^3 (mask {r['mask_volume_mm3']:.1f} mm^3), "
                  f"area {r['area_mm2']:.1f} mm^2",
-                 f"  thresholds [{r['thresholds'][0]:g}, {r['thresholds'][1]:g}], iso-value {r['iso']:g}"]
+                 f"  thresholds [{self.thresholds[0]:g}, {self.thresholds[1]:g}], iso-value {r['iso']:g}"]
         if self.loops is not None:
             lines.append("  " + str(self.loops).replace("\n", "\n  "))
         if self.truth_distance is not None:
@@ -121,6 +133,11 @@ def extract_vessel_surface(volume: Volume, seeds, *, seeds_in: str = "physical",
     lower = float("-inf") if lower is None else float(lower)
     upper = float("inf") if upper is None else float(upper)
     mask = connected_threshold(volume, ijk, lower, upper, seeds_in="voxel", progress=progress)
+    fraction = np.count_nonzero(mask.data) / mask.data.size
+    if fraction > 0.4:  # vessels fill a small part of an image; this is the background
+        raise InputError(f"the segmentation fills {100 * fraction:.0f} % of the volume: the seed is probably in "
+                         f"the background (thresholds [{lower:g}, {upper:g}]); put it inside the vessel or give "
+                         "lower/upper")
     seconds["segmentation"] = time.perf_counter() - started
     loops = None
     if remove_loops:
@@ -134,10 +151,10 @@ def extract_vessel_surface(volume: Volume, seeds, *, seeds_in: str = "physical",
         seconds["loop_removal"] = time.perf_counter() - started
     started = time.perf_counter()
     # A bright vessel's wall is where the image crosses its lower threshold, a dark one's its upper.
-    bright = np.isfinite(lower)
-    iso = lower if bright else upper
-    if not np.isfinite(iso):
+    if not (np.isfinite(lower) or np.isfinite(upper)):
         raise InputError("the thresholds are unbounded on both sides: give lower (bright vessels) or upper")
+    bright = _is_bright(volume, mask) if np.isfinite(lower) and np.isfinite(upper) else bool(np.isfinite(lower))
+    iso = lower if bright else upper
     smoothing_mm = 0.5 * float(np.min(volume.spacing)) if smoothing_mm is None else float(smoothing_mm)
     if not (np.isfinite(smoothing_mm) and smoothing_mm >= 0):
         raise InputError(f"smoothing_mm must be >= 0 mm, got {smoothing_mm}")

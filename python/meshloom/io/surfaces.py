@@ -46,6 +46,8 @@ def _arrays(values: dict | None, count: int, what: str) -> dict[str, np.ndarray]
         array = np.asarray(array)
         if array.dtype == bool:
             array = array.astype(np.uint8)
+        if array.dtype.kind not in "iuf":
+            raise InputError(f"{what} data '{name}' must hold numbers, got dtype {array.dtype}")
         if array.shape[:1] != (count,) or array.ndim > 2:
             raise InputError(f"{what} data '{name}' must have shape ({count},) or ({count}, ncomp), got {array.shape}")
         out[str(name)] = np.ascontiguousarray(array, dtype=array.dtype.newbyteorder("<"))
@@ -85,12 +87,17 @@ def read_vtp(path) -> tuple[TriangleSurface, dict, dict]:
     if len(pieces) != 1:
         raise InputError(f"{path}: expected one Piece, found {len(pieces)}")
     piece = pieces[0]
-    try:
-        npoints, npolys = int(piece.get("NumberOfPoints", "0")), int(piece.get("NumberOfPolys", "0"))
-    except ValueError:
-        raise InputError(f"{path}: bad NumberOfPoints / NumberOfPolys") from None
+    counts = {}
+    for what in ("Points", "Polys", "Verts", "Lines", "Strips"):
+        try:
+            counts[what] = int(piece.get(f"NumberOf{what}", "0") or 0)
+        except ValueError:
+            raise InputError(f"{path}: bad NumberOf{what} {piece.get(f'NumberOf{what}')!r}") from None
+        if counts[what] < 0:
+            raise InputError(f"{path}: negative NumberOf{what}")
+    npoints, npolys = counts["Points"], counts["Polys"]
     for other in ("Verts", "Lines", "Strips"):
-        if int(piece.get(f"NumberOf{other}", "0") or 0):
+        if counts[other]:
             raise InputError(f"{path}: the file holds {other.lower()}; a triangle surface has polygons only")
     points_element = piece.find("Points/DataArray")
     conn = piece.find("Polys/DataArray[@Name='connectivity']")
@@ -156,7 +163,10 @@ def read_surface(path) -> TriangleSurface:
         mesh = meshio.read(str(path))
     except Exception as exc:  # meshio raises many types for bad files
         raise InputError(f"{path}: not a readable {ext} surface ({exc})") from None
-    blocks = [c.data for c in mesh.cells if c.type == "triangle"]
+    others = sorted({c.type for c in mesh.cells if c.type != "triangle"})
+    if others:
+        raise InputError(f"{path}: the file holds {', '.join(others)} cells; a triangle surface has triangles only")
+    blocks = [c.data for c in mesh.cells]
     if not blocks:
         raise InputError(f"{path}: the file has no triangles")
     triangles = np.vstack(blocks).astype(np.int64)
@@ -165,5 +175,5 @@ def read_surface(path) -> TriangleSurface:
         points, inverse = np.unique(points, axis=0, return_inverse=True)
         triangles = inverse.reshape(-1)[triangles]
     patch = mesh.cell_data.get("patch")
-    patch = np.concatenate(patch).astype(np.int32) if patch is not None and len(blocks) == len(mesh.cells) else None
+    patch = np.concatenate(patch).astype(np.int32) if patch is not None else None
     return TriangleSurface(points, triangles, patch)

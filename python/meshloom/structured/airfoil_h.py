@@ -11,9 +11,11 @@ both, i for i. The grid is then turned back into the airfoil's own frame.
 Each block is transfinite interpolation in pieces cut by i-lines at the leading and trailing
 edges (and a little behind and ahead of them), as the cascade H-grid is built: the edge lines
 leave the edges along the bisector of the corner there, and the surface piece between them has
-Hermite blending, so grid lines leave the wall orthogonally with the requested first cell. An
-H-grid's cells at the leading edge are skewed by about half the corner angle there (90 degrees
-between the cut and the surface): the price of the topology.
+Hermite blending, so over that piece grid lines leave the wall orthogonally with the requested
+first cell; in the nose and tail pieces the lines follow the edge lines, so the first cell there
+is up to ~20 % smaller and the lines lean (about 40 degrees at the edges). An H-grid's cells at
+the leading edge are skewed by about half the corner angle there (90 degrees between the cut and
+the surface): the price of the topology.
 """
 from __future__ import annotations
 

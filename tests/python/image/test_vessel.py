@@ -102,6 +102,26 @@ def test_dark_vessels_use_the_upper_threshold():
     assert_watertight(result.surface)
 
 
+def test_a_band_of_thresholds_finds_the_vessels_side():
+    ph = make_phantom("tube", (64, 64, 48), (0.4, 0.4, 0.5), noise=0.02)
+    dark = ph.volume.with_data(1.0 - np.asarray(ph.volume.data))
+    # Both thresholds given: the wall is at the threshold between the vessel and its surroundings.
+    result = extract_vessel_surface(dark, ph.truth.seed_point, lower=-0.5, upper=0.5, remove_loops=False,
+                                    truth=ph.truth)
+    assert result.iso == 0.5
+    bright = extract_vessel_surface(ph.volume, ph.truth.seed_point, lower=0.5, upper=1.5, remove_loops=False,
+                                    truth=ph.truth)
+    assert bright.iso == 0.5
+    assert result.truth_distance["rms_mm"] == pytest.approx(bright.truth_distance["rms_mm"], rel=0.2)
+
+
+def test_report_is_strict_json_with_unbounded_thresholds(tube):
+    result = extract_vessel_surface(tube.volume, tube.truth.seed_point, remove_loops=False)
+    report = result.report()
+    assert report["thresholds"][1] is None and report["thresholds"][0] == pytest.approx(result.iso)
+    json.loads(json.dumps(report, allow_nan=False))
+
+
 def test_bad_input(tube):
     with pytest.raises(meshloom.InputError, match="Volume"):
         extract_vessel_surface(np.zeros((4, 4, 4)), (0, 0, 0))
@@ -136,7 +156,7 @@ def test_surface_command_writes_surface_report_and_pictures(tmp_path, capsys):
         assert (tmp_path / png).stat().st_size > 10_000
     assert (tmp_path / "tree.nii.gz").exists()
     assert "genus 0" in capsys.readouterr().out
-    assert seed  # the truth file is real JSON
+    assert seed["kind"] == "kissing"
 
 
 @pytest.mark.parametrize("ext", [".stl", ".ply"])
@@ -150,13 +170,28 @@ def test_surface_command_formats(tmp_path, ext, tube):
     assert s.is_closed_manifold() and s.euler_characteristic() == 2
 
 
+def test_surface_command_checks_its_outputs_before_the_work(tmp_path, capsys, tube):
+    image = tmp_path / "tube.nii.gz"
+    tube.write(image)
+    x, y, z = (str(v) for v in tube.truth.seed_point)
+    out = tmp_path / "s.vtp"
+    assert main(["surface", str(image), "--seed", x, y, z, "-o", str(out), "--mask", str(tmp_path / "m.xyz")]) == 2
+    assert "volume format" in capsys.readouterr().err and not out.exists()  # refused before segmenting
+    assert main(["surface", str(image), "--seed", x, y, z, "-o", str(out), "--no-loop-removal", "--keep-rings"]) == 2
+    assert "--no-loop-removal" in capsys.readouterr().err and not out.exists()
+    report = tmp_path / "new" / "folder" / "r.json"
+    assert main(["surface", str(image), "--seed", x, y, z, "-o", str(out), "--report", str(report),
+                 "--no-pictures"]) == 0
+    assert json.loads(report.read_text())["genus"] == 0
+
+
 def test_surface_command_errors(tmp_path, capsys, tube):
     image = tmp_path / "tube.nii.gz"
     tube.write(image)
     assert main(["surface", str(image), "-o", str(tmp_path / "s.vtp")]) == 2
     assert "seed" in capsys.readouterr().err
     assert main(["surface", str(image), "--seed-voxel", "0", "0", "0", "-o", str(tmp_path / "s.vtp")]) == 2
-    assert "error" in capsys.readouterr().err
+    assert "the seed is probably in the background" in capsys.readouterr().err
     x, y, z = tube.truth.seed_point
     assert main(["surface", str(image), "--seed", str(x), str(y), str(z), "-o", str(tmp_path / "s.xyz")]) == 2
     assert ".xyz" in capsys.readouterr().err

@@ -132,3 +132,16 @@ def test_vtp_of_quads_is_refused(tmp_path):
     (tmp_path / "quad.vtp").write_bytes(ET.tostring(root))
     with pytest.raises(meshloom.InputError, match="only triangles"):
         read_surface(tmp_path / "quad.vtp")
+
+
+def test_mixed_cells_bad_counts_and_text_data_are_refused(tmp_path):
+    (tmp_path / "quad.obj").write_text("v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nv 0 0 1\nf 1 2 3 4\nf 1 2 5\n")
+    with pytest.raises(meshloom.InputError, match="quad"):
+        read_surface(tmp_path / "quad.obj")
+    write_surface(tmp_path / "s.vtp", octahedron())
+    text = (tmp_path / "s.vtp").read_text().replace('NumberOfLines="0"', 'NumberOfLines="x"')
+    (tmp_path / "bad.vtp").write_text(text)
+    with pytest.raises(meshloom.InputError, match="NumberOfLines"):
+        read_surface(tmp_path / "bad.vtp")
+    with pytest.raises(meshloom.InputError, match="numbers"):
+        write_surface(tmp_path / "t.vtp", octahedron(), point_data={"name": np.array(list("abcdef"))})

@@ -162,6 +162,9 @@ def test_bad_input():
         hyperbolic_3d(bad, d, periodic=(True, False))
     with pytest.raises(meshloom.InputError, match="increase strictly"):
         hyperbolic_3d(s, [0.1, 0.1, 0.2], periodic=(True, False))
+    x, y = np.meshgrid(np.linspace(0, 1, 2), np.linspace(0, 1, 6), indexing="ij")  # a flat 2 x 6 plate
+    with pytest.raises(meshloom.InputError, match="at least 3 surface points in i, got 2"):
+        hyperbolic_3d(np.stack([x, y, np.zeros_like(x)], -1), d)
     with pytest.raises(meshloom.InputError, match="positive"):
         hyperbolic_3d(s, [-0.1, 0.2], periodic=(True, False))
     # A band closed at a pole: the polar j-line collapses to a point.
