@@ -11,23 +11,15 @@ import numpy as np
 
 from meshloom.structured import hyperbolic, naca, redistribute
 from meshloom.structured.airfoil_grids import airfoil_grid
+from timing import best_of
 
 ANCHOR = {"hyperbolic_seconds": (0.8, 1.3), "hyperbolic_max_skew_deg": 13.3, "hyperbolic_max_normal_growth": 0.131,
           "elliptic_seconds": 187.0, "elliptic_max_skew_deg": 31.0}
 
 
-def best_of(fn, repeats=5):
-    times = []
-    for _ in range(repeats):
-        start = time.perf_counter()
-        out = fn()
-        times.append(time.perf_counter() - start)
-    return min(times), out
-
-
 def run() -> list[str]:
     foil = naca("0012")
-    total, result = best_of(lambda: airfoil_grid(foil, "C", ni=350, nj=100, first_cell=1.04e-5, farfield=15.0))
+    total, result = best_of(lambda: airfoil_grid(foil, "C", ni=350, nj=100, first_cell=1.04e-5, farfield=15.0), repeats=5)
     report = result.report()
     lines = [
         "| NACA 0012 C-grid 350 x 100 | meshloom hyperbolic | anchor (quoted) | goal |",

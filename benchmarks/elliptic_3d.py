@@ -16,17 +16,9 @@ import numpy as np
 
 from meshloom.structured import elliptic_3d
 from meshloom.structured.elliptic_examples import elliptic_cube
+from timing import best_of
 
 SIZES = (17, 33, 65)
-
-
-def _timed(fn, repeats):
-    best, out = float("inf"), None
-    for _ in range(repeats):
-        start = time.perf_counter()
-        out = fn()
-        best = min(best, time.perf_counter() - start)
-    return best, out
 
 
 def _perturbed_box(n):
@@ -57,9 +49,9 @@ def run() -> list[str]:
     for n in SIZES:
         repeats = 3 if n < 65 else 1
         initial = elliptic_cube(n, smooth=False)
-        t_cube, r_cube = _timed(lambda: elliptic_3d(initial), repeats)
+        t_cube, r_cube = best_of(lambda: elliptic_3d(initial), repeats)
         box = _perturbed_box(n)
-        t_box, r_box = _timed(lambda: elliptic_3d(box, control="none"), repeats)
+        t_box, r_box = best_of(lambda: elliptic_3d(box, control="none"), repeats)
         t_lu = _laplacian_lu_seconds(n) if n <= 33 else float("nan")
         cube_times.append(t_cube)
         box_times.append(t_box)

@@ -10,23 +10,13 @@ direction down), and quote the anchor generator's 2-D figure (350 x 100 points i
 shared with other builds, so times are noisy."""
 from __future__ import annotations
 
-import time
-
 import numpy as np
 
 from meshloom.structured import hyperbolic_3d, layer_distances
 from meshloom.structured import hyperbolic_examples as hx
 from meshloom.structured.airfoil_grids import airfoil_grid
 from meshloom.structured.airfoil import naca
-
-
-def best_of(fn, repeats=3):
-    times, out = [], None
-    for _ in range(repeats):
-        start = time.perf_counter()
-        out = fn()
-        times.append(time.perf_counter() - start)
-    return min(times), out
+from timing import best_of
 
 
 def _quality(p: np.ndarray, first: float) -> tuple[int, float, float]:

@@ -9,20 +9,10 @@ skew 13.3 deg, normal growth 0.131); it is not installable here, so its figures 
 ours, not re-measured. Times on a shared machine are noisy."""
 from __future__ import annotations
 
-import time
-
 from meshloom.structured import naca
 from meshloom.structured.airfoil_grids import airfoil_grid
 from meshloom.structured.cascade import cascade_grid
-
-
-def best_of(fn, repeats=3):
-    best, out = float("inf"), None
-    for _ in range(repeats):
-        start = time.perf_counter()
-        out = fn()
-        best = min(best, time.perf_counter() - start)
-    return best, out
+from timing import best_of
 
 
 def run() -> list[str]:

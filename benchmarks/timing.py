@@ -1,0 +1,14 @@
+"""Timing shared by the benchmark modules."""
+from __future__ import annotations
+
+import time
+
+
+def best_of(fn, repeats: int = 3):
+    """(fastest wall time of ``repeats`` calls of ``fn`` in seconds, the last call's result)."""
+    best, out = float("inf"), None
+    for _ in range(repeats):
+        start = time.perf_counter()
+        out = fn()
+        best = min(best, time.perf_counter() - start)
+    return best, out
