@@ -120,11 +120,14 @@ def extract_vessel_surface(volume: Volume, seeds, *, seeds_in: str = "physical",
     see meshloom.image.remove_loops), and extract its surface
     with :func:`mask_field` + Marching Tetrahedra, from the image smoothed by a Gaussian of
     ``smoothing_mm`` (standard deviation, mm; default half the smallest voxel spacing, 0 = the
-    image as it is): it lowers the noise in the vertex positions. ``truth`` (a PhantomTruth) adds the distance of
-    the vertices to the exact surface to the report. InputError for bad seeds, thresholds or images.
+    image as it is): it lowers the noise in the vertex positions. ``truth`` (a PhantomTruth) adds
+    the distance of the vertices to the exact surface to the report. InputError for bad seeds, thresholds or images.
     """
     if not isinstance(volume, Volume):
         raise InputError(f"volume must be a meshloom.image.Volume, got {type(volume).__name__}")
+    smoothing_mm = 0.5 * float(np.min(volume.spacing)) if smoothing_mm is None else float(smoothing_mm)
+    if not (np.isfinite(smoothing_mm) and smoothing_mm >= 0):
+        raise InputError(f"smoothing_mm must be >= 0 mm, got {smoothing_mm}")
     seconds = {}
     started = time.perf_counter()
     ijk = seed_voxels(volume, seeds, seeds_in)
@@ -155,9 +158,6 @@ def extract_vessel_surface(volume: Volume, seeds, *, seeds_in: str = "physical",
         raise InputError("the thresholds are unbounded on both sides: give lower (bright vessels) or upper")
     bright = _is_bright(volume, mask) if np.isfinite(lower) and np.isfinite(upper) else bool(np.isfinite(lower))
     iso = lower if bright else upper
-    smoothing_mm = 0.5 * float(np.min(volume.spacing)) if smoothing_mm is None else float(smoothing_mm)
-    if not (np.isfinite(smoothing_mm) and smoothing_mm >= 0):
-        raise InputError(f"smoothing_mm must be >= 0 mm, got {smoothing_mm}")
     image = volume
     if smoothing_mm > 0:
         from scipy import ndimage
