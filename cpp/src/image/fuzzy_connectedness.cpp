@@ -5,6 +5,7 @@
 #include <string>
 #include <utility>
 
+#include "image/lattice.hpp"
 #include "meshloom/errors.hpp"
 
 namespace meshloom::image {
@@ -35,12 +36,12 @@ std::vector<float> propagate(const T* values, const VoxelGeometry& g, const std:
   for (int a = 0; a < 3; ++a) require(g.size[a] >= 1, "fuzzy_connectedness: the volume is empty along axis " + std::to_string(a));
   require(std::isfinite(floor) && floor >= 0 && floor <= 1, "fuzzy_connectedness: the floor must lie in [0, 1]");
   require(!seeds.empty(), "fuzzy_connectedness: at least one seed is needed");
-  const Index nx = Index(g.size[0]), ny = Index(g.size[1]), nz = Index(g.size[2]), sz = nx * ny;
+  const Lattice<Index> L(g.size);
   for (std::size_t s = 0; s < seeds.size(); ++s)
     for (int a = 0; a < 3; ++a)
       require(seeds[s][a] < g.size[a], "fuzzy_connectedness: seed " + std::to_string(s) + " at voxel " +
                                            voxel_text(seeds[s]) + " is outside the volume");
-  const std::size_t count = std::size_t(sz) * nz;
+  const std::size_t count = std::size_t(L.sz) * std::size_t(L.nz);
   for (std::size_t q = 0; q < count; ++q)
     if (!std::isfinite(double(values[q])))
       throw InputError("fuzzy_connectedness: voxel " +
@@ -58,7 +59,7 @@ std::vector<float> propagate(const T* values, const VoxelGeometry& g, const std:
   // Max-heap of (offered strength, voxel); an entry is stale when the voxel got more since.
   std::priority_queue<std::pair<float, Index>> heap;
   for (const auto& s : seeds) {
-    const Index q = Index(s[0] + std::size_t(nx) * (s[1] + std::size_t(ny) * s[2]));
+    const Index q = L.flat(s[0], s[1], s[2]);
     strength[q] = 1.0f;
     heap.emplace(1.0f, q);
   }
@@ -78,13 +79,7 @@ std::vector<float> propagate(const T* values, const VoxelGeometry& g, const std:
         heap.emplace(t, p);
       }
     };
-    const Index i = q % nx, j = (q / nx) % ny, k = q / sz;
-    if (i > 0) offer(q - 1);
-    if (i + 1 < nx) offer(q + 1);
-    if (j > 0) offer(q - nx);
-    if (j + 1 < ny) offer(q + nx);
-    if (k > 0) offer(q - sz);
-    if (k + 1 < nz) offer(q + sz);
+    L.for_face_neighbours(q, offer);
   }
   progress.finish();
   return strength;
