@@ -1,9 +1,11 @@
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 
 #include "meshloom/errors.hpp"
 #include "meshloom/structured/hyperbolic.hpp"
+#include "meshloom/structured/quality.hpp"
 
 using namespace meshloom;
 using namespace meshloom::structured;
@@ -126,10 +128,18 @@ TEST(Hyperbolic, ClusteredConcaveCornerMarchesManyLayersWithoutFolding) {
   EXPECT_NEAR(g.at(c, 1)[0], 0.0, 1e-12);
   EXPECT_NEAR(g.at(c, 1)[1], 1e-4, 1e-9);
   EXPECT_GT(g.at(c, g.nj - 1)[1], 0.98 * far);  // the corner's line reaches the outer distance
-  // Without smoothing the corner's grid lines converge until cells fold.
+  const auto worst_angle = [](const Grid2& grid) {
+    const auto q = grid_quality(grid);
+    return *std::max_element(q.max_angle_deviation_deg.begin(), q.max_angle_deviation_deg.end());
+  };
+  EXPECT_LT(worst_angle(g), 10.0);
+  // Without smoothing the corner's grid lines converge until cells fold or shear by over 45 degrees.
   opt.dissipation = 0;
   opt.area_smoothing = 0;
-  EXPECT_THROW(hyperbolic_2d(curve, opt), MeshingError);
+  try {
+    EXPECT_GT(worst_angle(hyperbolic_2d(curve, opt)), 45.0);
+  } catch (const MeshingError&) {
+  }
 }
 
 // A closed lens (two parabolic arcs, 23 degrees included at both tips) with points clustered toward

@@ -93,8 +93,11 @@ Grid2 hyperbolic_2d(const Points& curve, const HyperbolicOptions& options) {
     }
 
   std::vector<V2> tangent(n), step(n), rhs(n);
-  // Normal distance each grid line has marched so far: smoothing pulls convex layers back, so each
-  // step aims at the requested distance of its layer rather than adding the nominal increment.
+  // Normal distance each grid line has marched so far: smoothing pulls convex layers back, so a
+  // line that lags behind its layer's requested distance steps further to catch up. A line ahead
+  // of it is not slowed down: it is ahead where area smoothing lifted converging lines (at a C-grid's
+  // trailing edge), and pulling those back flattens the bulge that spreads them again, so the
+  // lines bunch in the outer layers (far-field spacing 3e-5 of the wall's at 1400 x 400).
   std::vector<double> marched(n, 0.0);
   // How much further than the achieved normal step the last layer asked for: the smoothing takes
   // a similar share of each step, so asking that much more lets the outer layer reach its
@@ -123,7 +126,7 @@ Grid2 hyperbolic_2d(const Points& curve, const HyperbolicOptions& options) {
       tangent[k] = (1.0 / h) * (r[b] - r[a]);
       spacing[k] = length(tangent[k]);
       span[k] = length(r[b] - r[k]) + length(r[k] - r[a]);
-      area[k] = gain[k] * std::clamp(target - marched[k], 0.8 * ds, 1.25 * ds) * spacing[k];
+      area[k] = std::clamp(gain[k] * (target - marched[k]), ds, 1.25 * ds) * spacing[k];
     }
     // Area smoothing: neighbour averaging of the cell areas gives lines squeezed at a concave
     // corner (a C-grid's trailing edge) the area of their neighbours, so they stop converging.

@@ -242,7 +242,9 @@ Grid3 hyperbolic_3d(const Grid2& surface, const Hyperbolic3dOptions& options) {
   std::vector<V3> txi(count), teta(count), normal(count), step(count), rhs(count);
   std::vector<double> area(count), volume(count), smoothed(count);
   // As in 2-D: distance marched so far, the gain that makes the smoothed step reach the requested
-  // distance, and the spans along each direction that feed the grid-convergence sensor.
+  // distance, and the spans along each direction that feed the grid-convergence sensor. Unlike 2-D,
+  // points ahead of their layer's distance are slowed down too: a surface's concave regions (a
+  // torus' inner side) run ahead otherwise, and no 3-D case has shown lines bunching from it.
   std::vector<double> marched(count, 0.0), gain(count, 1.0), asked(count);
   std::vector<double> span_xi(count), span_eta(count), span_xi_before(count), span_eta_before(count);
   std::vector<double> ei_xi(count), ei_eta(count);

@@ -268,11 +268,12 @@ def test_multigrid_solves_the_airfoil_c_grid_under_strong_control():
 
 
 def test_multigrid_falls_back_to_the_direct_solver_when_a_step_fails():
-    # Around a blunt trailing edge (NACA 4415, first cell 1e-4) damped multigrid steps still fold a
-    # cell at some iteration: the LU's exact correction takes over and the run converges to its grid.
-    g = airfoil_grid(naca("4415", sharp_te=False), "O", 176, 50, 1e-4, 15.0)
-    mg = elliptic(g.grid, periodic_i=True, first_cell=1e-4)
-    direct = elliptic(g.grid, periodic_i=True, first_cell=1e-4, linear_solver="direct")
+    # Around the sharp trailing edge of a thick section (NACA 0021, first cell 1e-3, the branch cut
+    # held) the multigrid correction fails within a few iterations: the LU's exact correction takes
+    # over and the run converges to its grid.
+    g = airfoil_grid(naca("0021"), "O", 176, 50, 1e-3, 15.0)
+    mg = elliptic(g.grid, periodic_i=True, periodic_cut=False, first_cell=1e-3)
+    direct = elliptic(g.grid, periodic_i=True, periodic_cut=False, first_cell=1e-3, linear_solver="direct")
     assert mg.converged and not mg.multigrid and mg.krylov_iterations > 0
     assert direct.converged and _relative_gap(mg.grid.points, direct.grid.points) < 1e-3
 

@@ -3,6 +3,7 @@ import pytest
 
 import meshloom
 from meshloom.structured import hyperbolic, layer_distances
+from meshloom.structured.quality import grid_quality
 
 
 def ellipse(n, a=1.0, b=0.3, clockwise=True):
@@ -82,10 +83,15 @@ def concave_vee(n, half_angle_deg=6.0, first=1e-3):
 def test_many_layers_from_a_clustered_concave_corner_do_not_fold(cell_areas):
     curve = concave_vee(60)
     d = layer_distances(200, 1e-4, 3.0)
-    # Without smoothing the corner's grid lines converge until the cells fold.
-    with pytest.raises(meshloom.MeshingError, match="folds at layer"):
-        hyperbolic(curve, d, dissipation=0, area_smoothing=0)
-    g = hyperbolic(curve, d).points
+    # Without smoothing the corner's grid lines converge until cells fold or shear by over 45 degrees.
+    try:
+        bare = hyperbolic(curve, d, dissipation=0, area_smoothing=0)
+        assert np.nanmax(grid_quality(bare).fields["max_angle_deviation_deg"]) > 45
+    except meshloom.MeshingError as error:
+        assert "folds at layer" in str(error)
+    smoothed = hyperbolic(curve, d)
+    assert np.nanmax(grid_quality(smoothed).fields["max_angle_deviation_deg"]) < 10
+    g = smoothed.points
     assert cell_areas(g).min() > 0
     # The outer layer keeps the order of the grid lines and reaches its distance at the corner.
     assert np.all(np.diff(g[:, -1, 0]) > 0)
