@@ -106,7 +106,7 @@ Grid2 hyperbolic_2d(const Points& curve, const HyperbolicOptions& options) {
   // Length of the two layer segments at each point, on the previous and the current layer: their
   // ratio tells where neighbouring grid lines converge.
   std::vector<double> span_before(n), span(n);
-  std::vector<double> spacing(n), area(n), smoothed(n);
+  std::vector<double> spacing(n), area(n), smoothed(n), weight(n);
   std::vector<M2> L(n), D(n), U(n);
   Progress progress(options.progress, "hyperbolic marching", layers - 1);
   auto prev = [&](std::size_t k) { return periodic ? (k + n - 1) % n : (k ? k - 1 : 0); };
@@ -131,13 +131,17 @@ Grid2 hyperbolic_2d(const Points& curve, const HyperbolicOptions& options) {
     // Area smoothing: neighbour averaging of the cell areas gives lines squeezed at a concave
     // corner (a C-grid's trailing edge) the area of their neighbours, so they stop converging.
     // Its weight grows from zero at the wall like the layer fraction, so the normal spacing does not
-    // jump where it starts.
+    // jump where it starts, and at each point with the step relative to the spacing along the layer
+    // (in full from 4 spacings): lines cannot converge much in a step far below their spacing, and
+    // there averaging only lets a line at a spacing minimum (the clustered trailing edge of a
+    // C-grid) step further than its neighbours, a growth of 0.1406 where the layers ask 0.1305.
     const double nu = 0.5 * fraction;
+    for (std::size_t k = 0; k < n; ++k) weight[k] = nu * std::max(beside[k], std::min(1.0, 0.25 * ds / spacing[k]));
     for (int pass = 0; nu > 0 && pass < options.area_smoothing; ++pass) {
       for (std::size_t k = 0; k < n; ++k)
         smoothed[k] = (!periodic && (k == 0 || k == n - 1))
                           ? area[k]
-                          : (1 - nu) * area[k] + 0.5 * nu * (area[prev(k)] + area[next(k)]);
+                          : (1 - weight[k]) * area[k] + 0.5 * weight[k] * (area[prev(k)] + area[next(k)]);
       area.swap(smoothed);
     }
     for (std::size_t k = 0; k < n; ++k) {
