@@ -160,6 +160,15 @@ def _write_structured(grid, path: Path, fmt: str) -> None:
         raise InputError(f"unknown format '{fmt}'")
 
 
+def _periodic_shift_arg(text: str):
+    """--periodic-shift: auto, none, M (both ends) or M1,M2 (upstream, downstream)."""
+    parts = text.split(",")
+    if len(parts) in (1, 2) and all(p.strip().lstrip("+-").isdigit() for p in parts):
+        values = [int(p) for p in parts]
+        return values[0] if len(values) == 1 else tuple(values)
+    return text  # auto / none, or a bad value the grid generator names
+
+
 def cmd_cascade(args) -> int:
     from .structured import airfoil as af
     from .structured.cascade import cascade_grid
@@ -172,7 +181,7 @@ def cmd_cascade(args) -> int:
                           outlet_angle=args.outlet_angle, ni=args.ni, nj=args.nj, blade_points=args.blade_points,
                           first_cell=args.first_cell, upstream=args.upstream, downstream=args.downstream,
                           orthogonal=not args.linear, topology=args.topology, o_thickness=args.o_thickness,
-                          progress=True)
+                          periodic_shift=_periodic_shift_arg(args.periodic_shift), progress=True)
     report = result.report()
     for note in report["notes"]:
         print(f"note: {note}")
@@ -476,6 +485,13 @@ def build_parser() -> argparse.ArgumentParser:
                    help="O and C topologies: thickness of the block around the blade, chords [0.1]")
     p.add_argument("--linear", action="store_true",
                    help="linear TFI only (no Hermite blending: walls not orthogonal, first cell approximate)")
+    p.add_argument("--periodic-shift", default="auto",
+                   help="index offset of the periodic point pairs: point i of the lower periodic line is matched "
+                        "with point i + M of the upper one (one pitch up), so that the lines across the inflow and "
+                        "outflow extensions run nearly normal to the flow instead of tangentially (less skew; the "
+                        "inlet and outlet become saw-toothed). auto: chosen per extension from the flow angle, "
+                        "pitch and spacing; none: i <-> i (axial inlet and outlet); M or M1,M2: given offsets "
+                        "(upstream, downstream) [auto]")
     p.add_argument("-o", "--output", required=True, help="grid file to write")
     p.add_argument("--format", default="plot3d-ascii", choices=["plot3d-ascii", "plot3d", "cgns", "su2"],
                    help="grid file format; cgns and su2 carry the boundary conditions (and cgns the periodic "

@@ -53,6 +53,7 @@ from .._arrays import integer_at_least, positive_number
 from .._core import InputError, MeshingError
 from .airfoil import Airfoil, naca, read_airfoil, redistribute
 from .cascade_blunt import base_block, base_point_count, blunt_o_loop
+from .cascade_shift import best_shift, resolve_shift, shifted_pairs
 from .grid import StructuredGrid
 from .multiblock import BoundaryPatch, Connection, MultiBlockGrid
 from .quality import grid_quality
@@ -84,6 +85,7 @@ class CascadeGrid:
     seconds: float
     notes: list[str] = field(default_factory=list)
     base: np.ndarray | None = None  # a blunt TE's base as placed: (m, 2) from blade[-1] to blade[0]
+    shift: tuple[int, int] = (0, 0)  # index offsets of the upstream and downstream periodic pairs
 
     @property
     def grid(self) -> StructuredGrid:
@@ -251,7 +253,8 @@ def cascade_grid(blade, pitch: float, *, chord: float = 1.0, stagger: float | No
                  ni: int = 161, nj: int = 49, first_cell: float = 1e-3, upstream: float = 1.0,
                  downstream: float = 1.5, blade_points: int | None = None, le_spacing: float | None = None,
                  te_spacing: float | None = None, orthogonal: bool = True, nose: float = 0.1,
-                 o_thickness: float = 0.1, o_layers: int | None = None, progress=None) -> CascadeGrid:
+                 o_thickness: float = 0.1, o_layers: int | None = None, periodic_shift="auto",
+                 progress=None) -> CascadeGrid:
     """A grid of ni x nj points through one passage of a linear cascade of ``blade`` sections.
 
     blade: an Airfoil, a NACA designation ("0012", "NACA 6412", sharp TE) or an airfoil coordinate
@@ -289,6 +292,7 @@ def cascade_grid(blade, pitch: float, *, chord: float = 1.0, stagger: float | No
     upstream = positive_number(upstream, "upstream")
     downstream = positive_number(downstream, "downstream")
     gamma, beta1, beta2 = cascade_angles(stagger, inlet_angle, outlet_angle)
+    shift = resolve_shift(periodic_shift)
     ni = integer_at_least(ni, "ni", 21)
     nj = integer_at_least(nj, "nj", 5)
     n_blade = integer_at_least(ni // 2 if blade_points is None else blade_points, "blade_points", 9)
@@ -309,6 +313,7 @@ def cascade_grid(blade, pitch: float, *, chord: float = 1.0, stagger: float | No
         # blade points: every case folded somewhere above 1.2 times the base thickness, none at 1).
         te_ds = min(te_ds, foil.te_gap / foil.chord)
     n_base = None if foil.sharp_te else base_point_count(foil.te_gap / foil.chord, te_ds)
+    section = foil
     foil = redistribute(foil, 2 * n_blade - 1, le_ds, te_ds, n_base)
     placed = place_blade(foil.points, foil.leading_edge, foil.trailing_edge, chord, gamma)
     # A blunt TE's base, from the lower TE point (placed[-1]) to the upper one (placed[0]).
@@ -325,94 +330,232 @@ def cascade_grid(blade, pitch: float, *, chord: float = 1.0, stagger: float | No
     if topology == "C":
         return _c_type(placed, s, chord, gamma, beta1, beta2, n_blade, n_rest, upstream, downstream, nj, first_cell,
                        o_thickness, o_layers, le_ds * chord, te_ds * chord, nose, orthogonal, progress, notes, start,
-                       base)
+                       base, shift)
     if topology == "O":
         return _o_type(placed, upper, lower, s, chord, gamma, beta1, beta2, n_rest, upstream, downstream, nj,
-                       first_cell, o_thickness, o_layers, nose, orthogonal, progress, notes, start, pitch, base)
-    points, i_le, i_te, i_nose, i_tail, orthogonal = _passage_block(
-        upper, lower, s, chord, gamma, beta1, beta2, n_rest, upstream, downstream, le_ds * chord, te_ds * chord,
-        nj, first_cell * chord, nose, orthogonal, progress, notes)
+                       first_cell, o_thickness, o_layers, nose, orthogonal, progress, notes, start, pitch, base, shift)
+    def build(shift, trial_notes):
+        m1, m2 = shift
+        walls = lower, placed
+        if m2 != m1:  # blade 1's pressure side gets m2 - m1 more points than blade 0's suction side
+            n_top = n_blade + m2 - m1
+            if n_top < 9:
+                raise InputError(f"periodic shift {shift} leaves {n_top} points on the pressure side: use offsets "
+                                 "nearer each other or more blade_points")
+            other = redistribute(section, 2 * n_top - 1, le_ds, te_ds, n_base)
+            top = place_blade(other.points, other.leading_edge, other.trailing_edge, chord, gamma)[n_top - 1:]
+            walls = top, np.vstack([placed[:n_blade], top[1:]])
+        return _passage_block(upper, walls[0], s, chord, gamma, beta1, beta2, n_rest, upstream, downstream,
+                              le_ds * chord, te_ds * chord, nj, first_cell * chord, nose, orthogonal, progress,
+                              trial_notes, shift=shift), walls[1]
+
+    if shift == "auto":
+        m1, m2 = _auto_shifts(upper[0], upper[-1], s, chord, beta1, beta2, n_rest, upstream, downstream,
+                              le_ds * chord, te_ds * chord, n_blade)
+        shift, (p, placed) = _least_skew(build, [(m1, m2), (0, m2), (0, 0)], notes)
+    else:
+        p, placed = build(shift, notes)
+    m1, m2 = shift
+    points, i_le, i_te = p.points, p.i_le, p.i_te
     g = StructuredGrid(points, name="passage")
     ni = len(points)
-
-    ends = ((0, i_le), (i_te, ni - 1))
-    connections = [Connection(0, "jmin", 0, "jmax", (1,), name, range_a=r, range_b=r, translation=(0.0, s))
-                   for name, r in zip(("periodic_upstream", "periodic_downstream"), ends)]
+    pairs = shifted_pairs(i_le, i_te, ni - 1, m1, m2)
+    connections = [Connection(0, "jmin", 0, "jmax", (1,), name, range_a=ra, range_b=rb, translation=(0.0, s))
+                   for name, (ra, rb) in zip(("periodic_upstream", "periodic_downstream"), pairs[:2])]
     boundaries = [BoundaryPatch(0, "jmin", "wall", "blade", range=(i_le, i_te)),
-                  BoundaryPatch(0, "jmax", "wall", "blade", range=(i_le, i_te)),
+                  BoundaryPatch(0, "jmax", "wall", "blade", range=(p.j_le, p.j_te)),
                   BoundaryPatch(0, "imin", "inflow", "inlet"), BoundaryPatch(0, "imax", "outflow", "outlet")]
-    boundaries += [BoundaryPatch(0, face, "periodic", f"periodic_{side}", range=r)
-                   for face, side in (("jmin", "lower"), ("jmax", "upper")) for r in ends]
+    boundaries += [BoundaryPatch(0, face, "periodic", f"periodic_{side}", range=pair[k])
+                   for k, (face, side) in enumerate((("jmin", "lower"), ("jmax", "upper"))) for pair in pairs[:2]]
+    boundaries += [BoundaryPatch(0, face, kind, "inlet" if kind == "inflow" else "outlet", range=r)
+                   for face, r, kind in pairs[2]]
     blocks = [g]
     if base is not None:
         # Behind a blunt TE the passage's two downstream lines start one base apart: a base block
         # between blade 0's lines makes the downstream pair periodic (passage j = nj - 1 one pitch
-        # above the base block's j = 0) and joins the passage's j = 0 line point for point.
-        blocks.append(_checked_base_block(base, points[i_te:, -1] - [0.0, s], points[i_te:, 0]))
-        n_down = ni - i_te
-        connections[1] = Connection(0, "jmax", 1, "jmin", (1,), "periodic_downstream", range_a=ends[1],
-                                    range_b=(0, n_down - 1), translation=(0.0, -s))
-        connections.append(Connection(0, "jmin", 1, "jmax", (1,), "base-upper", range_a=ends[1],
+        # above the base block's j = 0) and joins the passage's j = 0 line point for point. Its
+        # lines run as far as the longer of the two (the upper one past the passage's end when m2 < 0).
+        upper_line, lower_line = p.down_lines
+        blocks.append(_checked_base_block(base, lower_line, upper_line))
+        n_down, n_base_i = ni - i_te, len(upper_line)
+        top_range = (p.j_te, ni - 1)  # the base block's lower line reaches as far as the upper wall's
+        connections[1] = Connection(0, "jmax", 1, "jmin", (1,), "periodic_downstream", range_a=top_range,
+                                    range_b=(0, top_range[1] - top_range[0]), translation=(0.0, -s))
+        connections.append(Connection(0, "jmin", 1, "jmax", (1,), "base-upper", range_a=(i_te, ni - 1),
                                       range_b=(0, n_down - 1)))
-        boundaries = [b for b in boundaries if not (b.face == "jmin" and b.range == ends[1])]
+        downstream_part = lambda b: b.range is not None and b.kind != "wall" and b.range[0] >= min(i_te, p.j_te)  # noqa: E731
+        boundaries = [b for b in boundaries if not downstream_part(b)]
+        boundaries.append(BoundaryPatch(0, "jmax", "periodic", "periodic_upper", range=top_range))
         boundaries += [BoundaryPatch(1, "imin", "wall", "blade"), BoundaryPatch(1, "imax", "outflow", "outlet"),
-                       BoundaryPatch(1, "jmin", "periodic", "periodic_lower")]
-        notes.append(f"a base block ({n_down} x {len(base)} points) fills the wake behind the blunt trailing edge; "
-                     "the downstream periodic pair is the passage block's upper line and the base block's lower")
+                       BoundaryPatch(1, "jmin", "periodic", "periodic_lower",
+                                     range=(0, top_range[1] - top_range[0]))]
+        if m2 > 0:  # the base block's lower line runs m2 points past blade 1's: outflow
+            boundaries.append(BoundaryPatch(1, "jmin", "outflow", "outlet", range=(n_base_i - 1 - m2, n_base_i - 1)))
+        if m2 < 0:  # its upper line runs -m2 points past the passage block's j = 0 line
+            boundaries.append(BoundaryPatch(1, "jmax", "outflow", "outlet", range=(n_down - 1, n_base_i - 1)))
+        notes.append(f"a base block ({n_base_i} x {len(base)} points) fills the wake behind the blunt trailing "
+                     "edge; the downstream periodic pair is the passage block's upper line and the base block's lower")
     multi = MultiBlockGrid(blocks, connections, boundaries)
     multi.check(1e-12)
+    _shift_note(notes, shift)
     seconds = time.perf_counter() - start
-    walls = [("jmin", (i_le, i_te)), ("jmax", (i_le, i_te))]
+    walls = [("jmin", (i_le, i_te)), ("jmax", (p.j_le, p.j_te))]
     return CascadeGrid(multi, placed, chord, s, gamma, beta1, beta2, topology, first_cell, walls,
-                       (i_nose, i_tail) if orthogonal else None, seconds, notes, base)
+                       (p.i_nose, p.i_tail) if p.orthogonal else None, seconds, notes, base, shift)
+
+
+def _auto_shifts(le, te, s, chord, beta1, beta2, n_rest, upstream, downstream, le_ds, te_ds, n_blade,
+                 to_outlet: bool = False, down_line: np.ndarray | None = None) -> tuple[int, int]:
+    """(m1, m2) from the periodic lines an H block will get (see cascade_shift.best_shift), the
+    offsets kept within the extensions and at most n_blade // 2 apart (the difference is taken
+    from or given to the upper wall's points). ``down_line``: the downstream line when it is not
+    an extension (the C block's wake)."""
+    n_up, n_down = _extension_counts(n_rest, upstream, downstream, to_outlet)
+    up = _upstream_line(le, beta1, upstream * chord, le_ds, n_up, True)
+    m1 = best_shift(up, s, beta1, n_up - 2, blade_at_start=False)
+    if down_line is None:
+        down_line = _extension(te, beta2, downstream * chord, te_ds, n_down)
+    m2 = best_shift(down_line, s, beta2, len(down_line) - 2, blade_at_start=True)
+    room = n_blade // 2
+    return m1, min(max(m2, m1 - room), m1 + room)
+
+
+def _least_skew(build, candidates, notes):
+    """(shift, build's result) of the candidate shift whose passage block has the least largest
+    skew (the first of equals). The offsets from the flow angle and spacing give the least skew in
+    the extensions, but at the blade's edges the lines between the two walls' corners may be worse
+    than unshifted ones (a fine LE spacing, a round O block's front): the old matching (the last
+    candidate) is always tried, so "auto" never makes the worst cell worse. ``build(shift, notes)``
+    returns a tuple whose first item is the _Passage; errors of every candidate: the last one's."""
+    best, error = None, None
+    for shift in dict.fromkeys(candidates):
+        trial_notes: list[str] = []
+        try:
+            result = build(shift, trial_notes)
+        except (InputError, MeshingError) as failed:
+            error = failed
+            continue
+        skew = float(np.nanmax(grid_quality(StructuredGrid(result[0].points)).fields["max_angle_deviation_deg"]))
+        if best is None or skew < best[0]:
+            best = (skew, shift, result, trial_notes)
+    if best is None:
+        raise error
+    notes.extend(best[3])
+    return best[1], best[2]
+
+
+def _shift_note(notes: list[str], shift: tuple[int, int]) -> None:
+    if shift != (0, 0):
+        notes.append(f"periodic lines matched with index offsets {shift[0]} (upstream) and {shift[1]} (downstream): "
+                     "the inlet and outlet are saw-toothed, their parts along the periodic lines are inflow / outflow")
+
+
+@dataclass
+class _Passage:
+    """The H block of a passage and where its parts are: the j = 0 line has the LE at i_le and the
+    TE at i_te, the j = nj - 1 line at j_le = i_le + m1 and j_te = i_te + m2 (m1, m2 the shifts)."""
+
+    points: np.ndarray
+    i_le: int
+    i_te: int
+    j_le: int
+    j_te: int
+    i_nose: int
+    i_tail: int
+    orthogonal: bool
+    down_lines: tuple | None = None  # a blunt TE's two downstream lines, equally long (for the base block)
+
+
+def _extension_counts(n_rest: int, upstream: float, downstream: float, to_outlet: bool) -> tuple[int, int]:
+    """(upstream, downstream) points of the periodic lines, the LE and TE counted on both sides."""
+    n_up = max(5, int(round(n_rest * upstream / (upstream + downstream))))
+    n_up = n_rest if to_outlet else min(n_up, n_rest - 5)
+    return n_up, n_rest - n_up
 
 
 def _passage_block(upper, lower, s, chord, gamma, beta1, beta2, n_rest, upstream, downstream, le_ds, te_ds, nj,
-                   wall_spacing, nose, orthogonal, progress, notes, to_outlet: bool = False):
+                   wall_spacing, nose, orthogonal, progress, notes, to_outlet: bool = False,
+                   shift: tuple[int, int] = (0, 0)) -> _Passage:
     """The H block between ``upper`` (LE -> TE, the passage's lower wall) and ``lower`` + (0, s)
     (its upper wall) with the inflow and outflow extensions; lengths in grid units except upstream,
     downstream and nose (chords). ``to_outlet``: upper and lower already reach the outlet (the
     C-type passage), there is no downstream extension and n_rest points go upstream. When upper
     and lower end at different points (a blunt TE) each gets its own downstream line.
-    Returns (points, i_le, i_te, i_nose, i_tail, orthogonal kept)."""
-    n_blade = len(upper)
-    # Periodic lines: upstream from the LE along the inlet angle, downstream from the TE along the outlet angle.
+
+    ``shift`` = (m1, m2) (see cascade_shift.py): upstream, point i of the j = 0 line is paired with
+    point i + m1 of the j = nj - 1 line one pitch up, downstream with i + m2; lower then has
+    len(upper) + m2 - m1 points (len(upper) - m1 with to_outlet, where m2 must be 0: the caller
+    trims the walls). The j = nj - 1 line's periodic parts are the j = 0 line's points shifted by
+    the offsets, continued at their end spacing where they run past it, so the inlet and outlet
+    lines (straight from the first to the last point of each j-line) are oblique when shifted."""
+    m1, m2 = shift
     le, te = upper[0], upper[-1]
-    n_up = max(5, int(round(n_rest * upstream / (upstream + downstream))))
-    n_up = n_rest if to_outlet else min(n_up, n_rest - 5)
-    n_down = n_rest - n_up
-    up = _extension(le, beta1, -upstream * chord, le_ds, n_up)[::-1]
+    n_up, n_down = _extension_counts(n_rest, upstream, downstream, to_outlet)
+    if to_outlet and m2:
+        raise ValueError("a C-type passage's downstream shift is made by its caller")
+    if len(lower) != len(upper) + m2 - m1:
+        raise ValueError(f"walls of {len(upper)} and {len(lower)} points do not fit the shifts {shift}")
+    if not (-(n_up - 2) <= m1 and (to_outlet or m2 <= n_down - 2)):
+        raise InputError(f"periodic shift ({m1}, {m2}) is larger than the extensions ({n_up} upstream, {n_down} "
+                         "downstream points): use a smaller shift or more points")
+    # Periodic lines: upstream from the LE along the inlet angle, downstream from the TE along the outlet angle.
+    up = _upstream_line(le, beta1, upstream * chord, le_ds, n_up, m1 != 0)
     down = _extension(te, beta2, downstream * chord, te_ds, n_down) if n_down else te[None]
     down_top = down
     if n_down and not np.array_equal(lower[-1], te):
         # A blunt TE: a line from each TE point, both ending downstream chords behind the TE midpoint.
         down, down_top = _outlet_lines(te, lower[-1], beta2, downstream * chord, te_ds, n_down)
+    down_lines = None
+    if down_top is not down:  # the base block needs both lines as long as the longer one used
+        down_lines = (_continued(down, max(0, -m2)), _continued(down_top, max(0, -m2)))
+    up_top = _continued(up[::-1], m1)[::-1] if m1 >= 0 else up[-m1:]
+    down_top = _continued(down_top, -m2) if m2 <= 0 else down_top[:len(down_top) - m2]
     bottom = np.vstack([up[:-1], upper, down[1:]])
-    top = np.vstack([up[:-1], lower, down_top[1:]]) + [0.0, s]  # blade 1's pressure side between the periodic parts
-    i_le, i_te = n_up - 1, n_up - 1 + n_blade - 1
+    top = np.vstack([up_top[:-1], lower, down_top[1:]]) + [0.0, s]  # blade 1's pressure side between the periodic parts
+    i_le, i_te = n_up - 1, n_up - 1 + len(upper) - 1
+    j_le, j_te = i_le + m1, i_te + m2
 
-    # Inlet and outlet: straight across one pitch, clustered toward the periodic lines / walls so
+    # Inlet and outlet: straight across the passage, clustered toward the periodic lines / walls so
     # that the interior follows the wall clustering (the first cell relative to the passage width).
     width = s * math.cos(math.radians(gamma))
     frac = min(wall_spacing / width, 0.4 / (nj - 1))
     across = tanh_two_sided(nj, frac, frac)
-    inlet = up[0] + np.outer(across, [0.0, s])
-    outlet = down[-1] + np.outer(across, top[-1] - bottom[-1] if to_outlet or down_top is not down else [0.0, s])
-    # The block is built in five TFI pieces (upstream, nose, blade, tail, downstream) that share
-    # their i-lines. A straight i-line between the leading edges of neighbouring blades leaves them
-    # tangent to the nose (or outside the passage, when staggered) and linear TFI folds, so the edge
-    # lines leave each edge along the bisector of the corner the boundary makes there. Hermite
-    # blending folds where the nose faces upstream, so only the blade piece between ``nose`` chords
-    # from either edge has it; the nose and tail pieces are linear.
-    i_nose = i_le + _nose_points(upper, lower, nose)
-    i_tail = i_te if to_outlet else i_te - _nose_points(upper[::-1], lower[::-1], nose)
+    inlet = up[0] + np.outer(across, [0.0, s] if m1 == 0 else top[0] - bottom[0])
+    outlet = down[-1] + np.outer(across, top[-1] - bottom[-1] if to_outlet or m2 or down_lines else [0.0, s])
+    # The block is built in TFI pieces (upstream, nose, blade, tail, downstream; with shifts the
+    # two walls' edges are at different i, each cutting a piece) that share their i-lines. A
+    # straight i-line between the leading edges of neighbouring blades leaves them tangent to the
+    # nose (or outside the passage, when staggered) and linear TFI folds, so the edge lines leave
+    # each edge along the bisector of the corner the boundary makes there. Hermite blending folds
+    # where the nose faces upstream, so only the blade piece between ``nose`` chords from either
+    # edge of both walls has it; the nose and tail pieces are linear.
+    k_bottom, k_top = _nose_pair(upper, lower, nose)
+    i_nose = max(i_le + k_bottom, j_le + k_top)
+    if to_outlet:
+        i_tail = len(bottom) - 1
+    else:
+        k_bottom, k_top = _nose_pair(upper[::-1], lower[::-1], nose)
+        i_tail = min(i_te - k_bottom, j_te - k_top)
     if i_tail <= i_nose + 1:
-        raise InputError(f"{n_blade} blade_points leave no surface points between the nose and the tail "
+        raise InputError(f"{len(upper)} blade_points leave no surface points between the nose and the tail "
                          f"({nose:g} chords from each edge): use more blade_points or a smaller nose")
-    bounds = (0, i_le, i_nose, i_te) if to_outlet else (0, i_le, i_nose, i_tail, i_te, len(bottom) - 1)
+    corners = {i_le, j_le} if to_outlet else {i_le, j_le, i_te, j_te}
+    inside = corners | ({i_nose} if to_outlet else {i_nose, i_tail})
+    bounds = [0] + sorted(inside) + [len(bottom) - 1]
+    if len(set(bounds)) != len(bounds):
+        raise InputError(f"periodic shift {shift} puts a blade edge on the inlet or outlet line: use a smaller "
+                         "shift or longer extensions")
+    hermite_piece = bounds.index(i_nose)
     # Edge lines bulge to follow their bisectors; the nose and tail lines (no corner) stay straighter,
     # nearer the Hermite piece's own lines (a pull of 0.3 gave the least skew in trials).
-    cuts = [inlet] + [_edge_line(bottom, top, i, across, 1.0 if i in (i_le, i_te) else 0.3)
+    # Shifted, the edge cuts of a corner run side by side (see _borrowed_ends): less bulge (0.5
+    # rather than 1, the least skew of 0.3-1 in trials) keeps them apart.
+    def pull(i: int) -> float:
+        if i not in corners:
+            return 0.3
+        return 0.5 if (m1 and i in (i_le, j_le)) or (m2 and i in (i_te, j_te)) else 1.0
+
+    cuts = [inlet] + [_edge_line(bottom, top, i, across, pull(i), _borrowed_ends(i, (i_le, i_te), (j_le, j_te)))
                       for i in bounds[1:-1]] + [outlet]
     walls = {"bottom": wall_spacing, "top": wall_spacing}
 
@@ -422,14 +565,15 @@ def _passage_block(upper, lower, s, chord, gamma, beta1, beta2, n_rest, upstream
             rows = slice(bounds[k], bounds[k + 1] + 1)
             try:
                 piece = tfi(bottom[rows], cuts[k + 1], top[rows][::-1], cuts[k][::-1],
-                            orthogonal=walls if hermite and k == 2 else None, progress=progress)
+                            orthogonal=walls if hermite and k == hermite_piece else None, progress=progress)
             except InputError as error:
                 if "clockwise" not in str(error):
                     raise
                 # TFI's orientation check, in the terms of the passage that the user chose.
                 raise InputError(f"the passage between i = {bounds[k]} and {bounds[k + 1]} turns inside out (its "
                                  "lines across the pitch cross its periodic or blade lines): try angles nearer the "
-                                 "stagger, a larger pitch or longer upstream/downstream extensions") from None
+                                 "stagger, a larger pitch, longer upstream/downstream extensions or another "
+                                 "periodic shift") from None
             parts.append(piece.points if k == len(bounds) - 2 else piece.points[:-1])
         return np.concatenate(parts)
 
@@ -443,13 +587,33 @@ def _passage_block(upper, lower, s, chord, gamma, beta1, beta2, n_rest, upstream
         i, j = where
         x, y = points[i, j]
         raise MeshingError(f"the H-grid folds: {count} cell(s) with non-positive area, the first at cell "
-                           f"(i={i}, j={j}) near ({x:.4g}, {y:.4g}); try more points, a larger pitch or "
-                           "angles nearer the stagger")
-    return points, i_le, i_te, i_nose, i_tail, orthogonal
+                           f"(i={i}, j={j}) near ({x:.4g}, {y:.4g}); try more points, a larger pitch, "
+                           "angles nearer the stagger or another periodic shift")
+    return _Passage(points, i_le, i_te, j_le, j_te, i_nose, i_tail, orthogonal, down_lines)
+
+
+def _upstream_line(le: np.ndarray, beta1: float, length_x: float, le_ds: float, n_up: int,
+                   shifted: bool) -> np.ndarray:
+    """The upstream periodic line, inlet -> LE. Shifted, its spacing near the LE is half its mean
+    spacing instead of the blade's LE spacing: a constant index offset pairs points a fixed number
+    of places apart, so the lines across the passage are normal only where m spacings make
+    s sin(beta); the blade's fine LE spacing on the periodic line would leave the lines next to
+    the LE (between the two blades' leading edges) nearly tangential and squeezed."""
+    first = 0.5 * length_x / math.cos(math.radians(beta1)) / (n_up - 1) if shifted else le_ds
+    return _extension(le, beta1, -length_x, first, n_up)[::-1]
+
+
+def _continued(line: np.ndarray, k: int) -> np.ndarray:
+    """``line`` with k more points past its end at its last spacing (a straight periodic line
+    continued for a shifted partner)."""
+    if k <= 0:
+        return line
+    return np.vstack([line, line[-1] + np.outer(np.arange(1, k + 1), line[-1] - line[-2])])
 
 
 def _o_type(placed, upper, lower, s, chord, gamma, beta1, beta2, n_rest, upstream, downstream, nj, first_cell,
-            o_thickness, o_layers, nose, orthogonal, progress, notes, start, pitch, base=None) -> CascadeGrid:
+            o_thickness, o_layers, nose, orthogonal, progress, notes, start, pitch, base=None,
+            shift=(0, 0)) -> CascadeGrid:
     """O-type passage grid: an O block around blade 0 (clockwise from its trailing edge, marched
     by the hyperbolic solver from the first cell to ``o_thickness`` chords) and the H block of the
     passage built around the O block's outer line instead of the blade, which has no corners: the
@@ -488,31 +652,55 @@ def _o_type(placed, upper, lower, s, chord, gamma, beta1, beta2, n_rest, upstrea
     if _segments_cross(closed, closed + [0.0, s]):
         raise InputError(f"the O block ({o_thickness:g} chords thick) of one blade overlaps the next blade's at "
                          f"pitch {s / chord:g} chords: use a thinner O block (o_thickness)")
-    o_upper, o_lower = outer[n - 1:2 * n - 1], outer[:n][::-1]  # front -> rear
     ds = lambda a, b: float(np.linalg.norm(a - b))  # noqa: E731
     spacing = distances[-1] - distances[-2]
-    points, i_le, i_te, i_nose, i_tail, orthogonal = _passage_block(
-        o_upper, o_lower, s, chord, gamma, beta1, beta2, n_rest, upstream, downstream,
-        ds(o_upper[1], o_upper[0]), ds(o_upper[-1], o_upper[-2]), nj, spacing, nose, orthogonal, progress, notes)
+
+    def build(shift, trial_notes):
+        m1, m2 = shift
+        if (m2 - m1) % 2 or abs(m2 - m1) // 2 > n - 9:
+            raise InputError(f"periodic shift {shift}: around an O block the two offsets must differ by an even "
+                             f"number of points, at most {2 * (n - 9)} here")
+        # The outer line is split at the TE and opposite the LE, moved by (m2 - m1) / 2 points so
+        # that its lower half, the upper wall, has m2 - m1 more points than its upper half.
+        split = n - 1 + (m2 - m1) // 2
+        o_upper, o_lower = outer[split:2 * n - 1], outer[:split + 1][::-1]  # front -> rear
+        # The extensions get the points the lower wall took from the upper: ni in all.
+        return _passage_block(o_upper, o_lower, s, chord, gamma, beta1, beta2, n_rest + (m2 - m1) // 2, upstream,
+                              downstream,
+                              ds(o_upper[1], o_upper[0]), ds(o_upper[-1], o_upper[-2]), nj, spacing, nose,
+                              orthogonal, progress, trial_notes, shift=shift), split
+
+    if shift == "auto":  # from the spacings of the unshifted halves; the split moves by a few points only
+        m1, m2 = _auto_shifts(outer[n - 1], outer[0], s, chord, beta1, beta2, n_rest, upstream, downstream,
+                              ds(outer[n], outer[n - 1]), ds(outer[1], outer[0]), n)
+        m2 -= (m2 - m1) % 2  # the halves differ by an even count
+        shift, (p, split) = _least_skew(build, [(m1, m2), (0, m2 - m2 % 2), (0, 0)], notes)
+    else:
+        p, split = build(shift, notes)
+    m1, m2 = shift
+    points, i_le, i_te, orthogonal = p.points, p.i_le, p.i_te, p.orthogonal
     h = StructuredGrid(points, name="passage")
     ni = len(points)
-    ends = ((0, i_le), (i_te, ni - 1))
+    pairs = shifted_pairs(i_le, i_te, ni - 1, m1, m2)
     connections = [Connection(0, "imin", 0, "imax", (1,), "branch-cut"),
-                   Connection(1, "jmin", 0, "jmax", (1,), "o-upper", range_a=(i_le, i_te), range_b=(n - 1, 2 * n - 2)),
-                   Connection(1, "jmax", 0, "jmax", (-1,), "o-lower", range_a=(i_le, i_te), range_b=(0, n - 1),
+                   Connection(1, "jmin", 0, "jmax", (1,), "o-upper", range_a=(i_le, i_te), range_b=(split, 2 * n - 2)),
+                   Connection(1, "jmax", 0, "jmax", (-1,), "o-lower", range_a=(p.j_le, p.j_te), range_b=(0, split),
                               translation=(0.0, -s))]
-    connections += [Connection(1, "jmin", 1, "jmax", (1,), name, range_a=r, range_b=r, translation=(0.0, s))
-                     for name, r in zip(("periodic_upstream", "periodic_downstream"), ends)]
+    connections += [Connection(1, "jmin", 1, "jmax", (1,), name, range_a=ra, range_b=rb, translation=(0.0, s))
+                    for name, (ra, rb) in zip(("periodic_upstream", "periodic_downstream"), pairs[:2])]
     boundaries = [BoundaryPatch(0, "jmin", "wall", "blade"),
                   BoundaryPatch(1, "imin", "inflow", "inlet"), BoundaryPatch(1, "imax", "outflow", "outlet")]
-    boundaries += [BoundaryPatch(1, face, "periodic", f"periodic_{side}", range=r)
-                   for face, side in (("jmin", "lower"), ("jmax", "upper")) for r in ends]
+    boundaries += [BoundaryPatch(1, face, "periodic", f"periodic_{side}", range=pair[k])
+                   for k, (face, side) in enumerate((("jmin", "lower"), ("jmax", "upper"))) for pair in pairs[:2]]
+    boundaries += [BoundaryPatch(1, face, kind, "inlet" if kind == "inflow" else "outlet", range=r)
+                   for face, r, kind in pairs[2]]
     multi = MultiBlockGrid([StructuredGrid(o_block, name="o-block"), h], connections, boundaries)
     multi.check(1e-12)
     count, where = _folds(o_block)
     if count:
         raise MeshingError(f"the O block around the blade folds at cell {where}: use a thinner O block")
     _inner_block_note(notes, "O")
+    _shift_note(notes, shift)
     if base is None:
         notes.append("an O block around a sharp trailing edge has a singular corner there")
     else:
@@ -524,11 +712,11 @@ def _o_type(placed, upper, lower, s, chord, gamma, beta1, beta2, n_rest, upstrea
         ends = (0, corner, 2 * n - 2 - corner, 2 * n - 2)
         walls = [("jmin", (a, b)) for a, b in zip(ends[:-1], ends[1:])]
     return CascadeGrid(multi, placed, chord, s, gamma, beta1, beta2, "O", first_cell, walls,
-                       None, time.perf_counter() - start, notes, base)
+                       None, time.perf_counter() - start, notes, base, shift)
 
 
 def _c_type(placed, s, chord, gamma, beta1, beta2, n, n_rest, upstream, downstream, nj, first_cell, thickness,
-            layers, le_ds, te_ds, nose, orthogonal, progress, notes, start, base=None) -> CascadeGrid:
+            layers, le_ds, te_ds, nose, orthogonal, progress, notes, start, base=None, shift=(0, 0)) -> CascadeGrid:
     """C-type passage grid: a C block around blade 0 and its wake (the wake line leaves the trailing
     edge along the outlet angle to the outlet; the block is marched by the hyperbolic solver from
     the first cell to ``thickness`` chords, its ends on the outlet plane) and an H block of the
@@ -561,11 +749,36 @@ def _c_type(placed, s, chord, gamma, beta1, beta2, n, n_rest, upstream, downstre
                          f"pitch {s / chord:g} chords: use a thinner C block (o_thickness)")
     i_le = n_wake - 1 + n - 1
     total = len(curve)
-    c_upper, c_lower = outer[i_le:], outer[:i_le + 1][::-1]  # front -> outlet
     ds = lambda a, b: float(np.linalg.norm(a - b))  # noqa: E731
-    points, h_le, h_end, i_nose, _, orthogonal = _passage_block(
-        c_upper, c_lower, s, chord, gamma, beta1, beta2, n_up, upstream, downstream, ds(c_upper[1], c_upper[0]),
-        te_ds, nj, distances[-1] - distances[-2], nose, orthogonal, progress, notes, to_outlet=True)
+
+    def build(shift, trial_notes):
+        m1, m2 = shift
+        if (m1 - m2) % 2 or abs(m1 - m2) // 2 > n - 9 or abs(m2) > n_wake - 2:
+            raise InputError(f"periodic shift {shift}: around a C block the two offsets must differ by an even "
+                             f"number of points, at most {2 * (n - 9)} here, and the downstream one be at most "
+                             f"{n_wake - 2} (the wake's points)")
+        # The H block's walls: the outer line split opposite the LE, moved by (m1 - m2) / 2 points so
+        # that the upper branch has m1 - m2 more points, each branch cut short by the downstream shift
+        # (the outer line's last points past the H block's oblique outlet are outflow).
+        split = i_le - (m1 - m2) // 2
+        c_upper, c_lower = outer[split:total - max(0, -m2)], outer[max(0, m2):split + 1][::-1]  # front -> outlet
+        # The upstream extension gives up what the upper branch gains: ni in all.
+        return _passage_block(c_upper, c_lower, s, chord, gamma, beta1, beta2,
+                              n_up - (len(c_upper) - (total - i_le)), upstream, downstream,
+                              ds(c_upper[1], c_upper[0]), te_ds, nj, distances[-1] - distances[-2], nose,
+                              orthogonal, progress, trial_notes, to_outlet=True, shift=(m1, 0)), split
+
+    if shift == "auto":  # downstream from the upper wake's outer line (its partner: the lower one's, a pitch up)
+        m1, m2 = _auto_shifts(outer[i_le], None, s, chord, beta1, beta2, n_up, upstream, downstream,
+                              ds(outer[i_le + 1], outer[i_le]), te_ds, n, to_outlet=True,
+                              down_line=outer[total - n_wake:])
+        m2 += (m1 - m2) % 2  # the branches differ by an even count
+        shift, (p, split) = _least_skew(build, [(m1, m2), (0, m2 - m2 % 2), (0, 0)], notes)
+    else:
+        p, split = build(shift, notes)
+    m1, m2 = shift
+    points, h_le, h_end, orthogonal = p.points, p.i_le, len(p.points) - 1, p.orthogonal
+    (up_a, up_b), _, teeth = shifted_pairs(h_le, h_end, h_end, m1, 0)
     count, where = _folds(c_block)
     if count:
         raise MeshingError(f"the C block around the blade folds at cell {where}: use a thinner C block")
@@ -581,24 +794,30 @@ def _c_type(placed, s, chord, gamma, beta1, beta2, n, n_rest, upstream, downstre
                                   range_b=(0, n_wake - 1)),
                        Connection(0, "jmin", 2, "jmax", (1,), "wake-upper", range_a=(total - n_wake, total - 1),
                                   range_b=(0, n_wake - 1))]
-    connections += [Connection(1, "jmin", 0, "jmax", (1,), "c-upper", range_a=(h_le, h_end), range_b=(i_le, total - 1)),
-                   Connection(1, "jmax", 0, "jmax", (-1,), "c-lower", range_a=(h_le, h_end), range_b=(0, i_le),
-                              translation=(0.0, -s)),
-                   Connection(1, "jmin", 1, "jmax", (1,), "periodic_upstream", range_a=(0, h_le), range_b=(0, h_le),
-                              translation=(0.0, s))]
+    connections += [Connection(1, "jmin", 0, "jmax", (1,), "c-upper", range_a=(h_le, h_end),
+                               range_b=(split, total - 1 - max(0, -m2))),
+                    Connection(1, "jmax", 0, "jmax", (-1,), "c-lower", range_a=(p.j_le, h_end),
+                               range_b=(max(0, m2), split), translation=(0.0, -s)),
+                    Connection(1, "jmin", 1, "jmax", (1,), "periodic_upstream", range_a=up_a, range_b=up_b,
+                               translation=(0.0, s))]
     wall = (n_wake - 1, total - n_wake)
     boundaries = [BoundaryPatch(0, "jmin", "wall", "blade", range=wall),
                   BoundaryPatch(0, "imin", "outflow", "outlet"), BoundaryPatch(0, "imax", "outflow", "outlet"),
                   BoundaryPatch(1, "imin", "inflow", "inlet"), BoundaryPatch(1, "imax", "outflow", "outlet"),
-                  BoundaryPatch(1, "jmin", "periodic", "periodic_lower", range=(0, h_le)),
-                  BoundaryPatch(1, "jmax", "periodic", "periodic_upper", range=(0, h_le))]
+                  BoundaryPatch(1, "jmin", "periodic", "periodic_lower", range=up_a),
+                  BoundaryPatch(1, "jmax", "periodic", "periodic_upper", range=up_b)]
+    boundaries += [BoundaryPatch(1, face, kind, "inlet", range=r) for face, r, kind in teeth]
+    if m2:  # the outer line's points past the H block's outlet: the lower branch's (m2 > 0) or the upper's
+        boundaries.append(BoundaryPatch(0, "jmax", "outflow", "outlet",
+                                        range=(0, m2) if m2 > 0 else (total - 1 + m2, total - 1)))
     if base is not None:
         boundaries += [BoundaryPatch(2, "imin", "wall", "blade"), BoundaryPatch(2, "imax", "outflow", "outlet")]
         notes.append(f"a base block ({n_wake} x {len(base)} points) fills the wake behind the blunt trailing edge")
     multi = MultiBlockGrid(blocks, connections, boundaries)
     multi.check(1e-12)
+    _shift_note(notes, shift)
     return CascadeGrid(multi, placed, chord, s, gamma, beta1, beta2, "C", first_cell, [("jmin", wall)], None,
-                       time.perf_counter() - start, notes, base)
+                       time.perf_counter() - start, notes, base, shift)
 
 
 def _inner_block_note(notes: list[str], kind: str) -> None:
@@ -619,13 +838,16 @@ def _bisector(t_in: np.ndarray, t_out: np.ndarray, left: bool) -> np.ndarray:
     return np.array([c * d[0] - s * d[1], s * d[0] + c * d[1]])
 
 
-def _edge_line(bottom: np.ndarray, top: np.ndarray, i: int, fractions: np.ndarray, pull: float = 1.0) -> np.ndarray:
+def _edge_line(bottom: np.ndarray, top: np.ndarray, i: int, fractions: np.ndarray, pull: float = 1.0,
+               ends: tuple[int, int] | None = None) -> np.ndarray:
     """Points at arc-length ``fractions`` on a cubic from bottom[i] to top[i] that leaves and meets
     the two boundaries along the bisectors of their corners at i (the normals where there is no
-    corner); ``pull`` scales the end tangents (in units of the distance between the ends)."""
+    corner); ``pull`` scales the end tangents (in units of the distance between the ends).
+    ``ends``: the indices whose bisectors give the directions at the bottom and top (default i)."""
     a, b = bottom[i], top[i]
-    da = _bisector(bottom[i] - bottom[i - 1], bottom[i + 1] - bottom[i], left=True)
-    db = -_bisector(top[i] - top[i - 1], top[i + 1] - top[i], left=False)  # arriving at b
+    ia, ib = (i, i) if ends is None else ends
+    da = _bisector(bottom[ia] - bottom[ia - 1], bottom[ia + 1] - bottom[ia], left=True)
+    db = -_bisector(top[ib] - top[ib - 1], top[ib + 1] - top[ib], left=False)  # arriving at b
     length = pull * float(np.linalg.norm(b - a))
     t = np.linspace(0.0, 1.0, 4001)[:, None]
     h00, h10, h01, h11 = 2 * t**3 - 3 * t**2 + 1, t**3 - 2 * t**2 + t, -2 * t**3 + 3 * t**2, t**3 - t**2
@@ -637,12 +859,29 @@ def _edge_line(bottom: np.ndarray, top: np.ndarray, i: int, fractions: np.ndarra
     return out
 
 
+def _borrowed_ends(i: int, bottom_edges: tuple[int, int], top_edges: tuple[int, int]) -> tuple[int, int]:
+    """Which bisectors the cut at i follows (see _edge_line). With shifted periodic pairs the two
+    walls' leading (trailing) edges are at different i, each cutting the block; the normals of the
+    boundaries between the two cuts point across the corners' cuts (the nose faces upstream), so
+    every cut from one edge's i to the other's leaves and meets the boundaries along the bisectors
+    of the two corners: the cuts there run side by side."""
+    for own, other in zip(bottom_edges, top_edges):
+        if min(own, other) <= i <= max(own, other):
+            return own, other
+    return i, i
+
+
 def _nose_points(upper: np.ndarray, lower: np.ndarray, nose: float) -> int:
     """Surface points from the LE to where both surfaces are ``nose`` chords (arc length) away."""
+    return max(_nose_pair(upper, lower, nose))
+
+
+def _nose_pair(upper: np.ndarray, lower: np.ndarray, nose: float) -> tuple[int, int]:
+    """Points of each surface from the LE to ``nose`` chords (arc length; the chord is upper's end
+    to end distance) away from it."""
     arc = lambda c: np.concatenate([[0.0], np.cumsum(np.linalg.norm(np.diff(c, axis=0), axis=1))])  # noqa: E731
     chord = float(np.linalg.norm(upper[-1] - upper[0]))
-    k = int(max(np.searchsorted(arc(upper), nose * chord), np.searchsorted(arc(lower), nose * chord)))
-    return min(max(k, 2), len(upper) - 3)
+    return tuple(min(max(int(np.searchsorted(arc(c), nose * chord)), 2), len(c) - 3) for c in (upper, lower))
 
 
 def _folds(points: np.ndarray) -> tuple[int, tuple[int, int] | None]:

@@ -14,6 +14,13 @@ def compressor():
     return cascade_grid("6412", 0.8, inlet_angle=45, outlet_angle=15, ni=161, nj=49, first_cell=1e-3)
 
 
+@pytest.fixture(scope="module")
+def compressor_axial():
+    """The same row with the axial (unshifted) periodic matching, point i <-> point i."""
+    return cascade_grid("6412", 0.8, inlet_angle=45, outlet_angle=15, ni=161, nj=49, first_cell=1e-3,
+                        periodic_shift="none")
+
+
 def periodic_pairs(result):
     g = result.grid.points
     for c in result.multiblock.connections:
@@ -21,7 +28,8 @@ def periodic_pairs(result):
         yield g[a0:a1 + 1, 0], g[b0:b1 + 1, -1]
 
 
-def test_periodic_lines_are_one_pitch_apart_point_for_point(compressor):
+def test_periodic_lines_are_one_pitch_apart_point_for_point(compressor_axial):
+    compressor = compressor_axial
     pairs = list(periodic_pairs(compressor))
     assert len(pairs) == 2  # upstream and downstream of the blade
     for lower, upper in pairs:
@@ -36,7 +44,8 @@ def test_periodic_lines_are_one_pitch_apart_point_for_point(compressor):
     assert [w[1] for w in compressor.walls] == [(u1, d0), (u1, d0)]
 
 
-def test_inlet_and_outlet_lie_where_requested(compressor):
+def test_inlet_and_outlet_lie_where_requested(compressor_axial):
+    compressor = compressor_axial
     g = compressor.grid.points
     te_x = float(compressor.blade[0, 0])  # sharp TE: first point of the Selig contour
     np.testing.assert_allclose(g[0, :, 0], -1.0, atol=1e-12)          # one chord upstream of the LE
@@ -53,7 +62,8 @@ def test_no_folded_cells(compressor, cell_areas):
     assert compressor.report()["folded_cells"] == 0
 
 
-def test_blade_surfaces_are_reproduced(compressor):
+def test_blade_surfaces_are_reproduced(compressor_axial):
+    compressor = compressor_axial
     g = compressor.grid.points
     (_, (i0, i1)) = compressor.walls[0]
     foil = naca("6412", n=4001)

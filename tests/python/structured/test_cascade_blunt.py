@@ -47,6 +47,14 @@ def rows(dat_file):
     return out
 
 
+@pytest.fixture(scope="module")
+def rows_axial(dat_file):
+    """The H-type rows with the axial (unshifted) periodic matching: point i <-> point i."""
+    return {("H", "naca"): cascade_grid(naca("6412", n=1001, sharp_te=False), 0.8, topology="H",
+                                        periodic_shift="none", **ROW),
+            ("H", "dat"): cascade_grid(str(dat_file), 0.9, topology="H", periodic_shift="none", **ROW)}
+
+
 CASES = [(t, b) for t in ("O", "C", "H") for b in ("naca", "dat")]
 
 
@@ -162,8 +170,8 @@ def test_o_block_closes_around_the_base(rows, blade):
 
 @pytest.mark.parametrize("topology", ["C", "H"])
 @pytest.mark.parametrize("blade", ["naca", "dat"])
-def test_base_block_connections_coincide_point_for_point(rows, topology, blade):
-    result = rows[topology, blade]
+def test_base_block_connections_coincide_point_for_point(rows, rows_axial, topology, blade):
+    result = rows[topology, blade] if topology == "C" else rows_axial[topology, blade]
     base = block(result, "base")
     # The base block's i = 0 line is the blade's base, a wall.
     np.testing.assert_allclose(base[0], result.base, rtol=0, atol=1e-15)

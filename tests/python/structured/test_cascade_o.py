@@ -14,6 +14,13 @@ def o_row():
                         first_cell=1e-3, o_thickness=0.1)
 
 
+@pytest.fixture(scope="module")
+def o_row_axial():
+    """The same row with the axial (unshifted) periodic matching, point i <-> point i."""
+    return cascade_grid("6412", 0.8, inlet_angle=45, outlet_angle=15, topology="O", ni=161, nj=49,
+                        first_cell=1e-3, o_thickness=0.1, periodic_shift="none")
+
+
 def test_blocks_do_not_fold(o_row):
     o, h = (b.points for b in o_row.multiblock.blocks)
     assert o.shape == (159, 24, 2) and h.shape == (161, 49, 2)
@@ -38,7 +45,8 @@ def test_o_block_meets_the_wall_orthogonally_with_the_first_cell(o_row):
     assert np.allclose(np.sort(wall[:-1, 0]), np.sort(o_row.blade[:-1, 0]))
 
 
-def test_o_block_outer_line_is_shared_with_the_passage_block(o_row):
+def test_o_block_outer_line_is_shared_with_the_passage_block(o_row_axial):
+    o_row = o_row_axial
     o, h = (b.points for b in o_row.multiblock.blocks)
     n = (o.shape[0] + 1) // 2
     by_name = {c.name: c for c in o_row.multiblock.connections}
@@ -51,7 +59,8 @@ def test_o_block_outer_line_is_shared_with_the_passage_block(o_row):
         assert o_row.multiblock.mismatch(c) <= 1e-12
 
 
-def test_periodic_lines_are_one_pitch_apart(o_row):
+def test_periodic_lines_are_one_pitch_apart(o_row_axial):
+    o_row = o_row_axial
     h = o_row.multiblock.blocks[1].points
     for name in ("periodic_upstream", "periodic_downstream"):
         c = next(c for c in o_row.multiblock.connections if c.name == name)
@@ -79,6 +88,13 @@ def c_row():
                         first_cell=1e-3, o_thickness=0.1)
 
 
+@pytest.fixture(scope="module")
+def c_row_axial():
+    """The same row with the axial (unshifted) periodic matching, point i <-> point i."""
+    return cascade_grid("6412", 0.8, inlet_angle=45, outlet_angle=15, topology="C", ni=161, nj=49,
+                        first_cell=1e-3, o_thickness=0.1, periodic_shift="none")
+
+
 def test_c_type_blocks_do_not_fold_and_the_wall_is_orthogonal(c_row):
     c, h = (b.points for b in c_row.multiblock.blocks)
     assert h.shape == (161, 49, 2)
@@ -90,7 +106,8 @@ def test_c_type_blocks_do_not_fold_and_the_wall_is_orthogonal(c_row):
     assert abs(r["first_cell_min"] / 1e-3 - 1) < 0.01 and abs(r["first_cell_max"] / 1e-3 - 1) < 0.01
 
 
-def test_c_type_wake_cut_and_interfaces_coincide(c_row):
+def test_c_type_wake_cut_and_interfaces_coincide(c_row_axial):
+    c_row = c_row_axial
     c, h = (b.points for b in c_row.multiblock.blocks)
     cut = next(x for x in c_row.multiblock.connections if x.name == "wake-cut")
     (a0, a1), (b0, b1) = cut.range_a, cut.range_b
