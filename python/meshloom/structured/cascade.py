@@ -86,6 +86,7 @@ class CascadeGrid:
     notes: list[str] = field(default_factory=list)
     base: np.ndarray | None = None  # a blunt TE's base as placed: (m, 2) from blade[-1] to blade[0]
     shift: tuple[int, int] = (0, 0)  # index offsets of the upstream and downstream periodic pairs
+    extensions: tuple = ()  # (block, (first, last cell row i)) of the inflow and the outflow extension
 
     @property
     def grid(self) -> StructuredGrid:
@@ -142,6 +143,9 @@ class CascadeGrid:
             "first_cell_requested": self.first_cell,
             "first_cell_min": float(height.min()), "first_cell_max": float(height.max()),
             "periodic_max_mismatch": max((self.multiblock.mismatch(c) for c in periodic), default=0.0),
+            "periodic_shift": list(self.shift),
+            **{f"max_skew_deg_{name}": float(np.nanmax(qualities[b].fields["max_angle_deviation_deg"][i0:i1 + 1]))
+               for name, (b, (i0, i1)) in zip(("inflow", "outflow"), self.extensions)},
             "notes": list(self.notes),
         }
 
@@ -401,7 +405,8 @@ def cascade_grid(blade, pitch: float, *, chord: float = 1.0, stagger: float | No
     seconds = time.perf_counter() - start
     walls = [("jmin", (i_le, i_te)), ("jmax", (p.j_le, p.j_te))]
     return CascadeGrid(multi, placed, chord, s, gamma, beta1, beta2, topology, first_cell, walls,
-                       (p.i_nose, p.i_tail) if p.orthogonal else None, seconds, notes, base, shift)
+                       (p.i_nose, p.i_tail) if p.orthogonal else None, seconds, notes, base, shift,
+                       _extension_rows(0, p, ni))
 
 
 def _auto_shifts(le, te, s, chord, beta1, beta2, n_rest, upstream, downstream, le_ds, te_ds, n_blade,
@@ -418,6 +423,11 @@ def _auto_shifts(le, te, s, chord, beta1, beta2, n_rest, upstream, downstream, l
     m2 = best_shift(down_line, s, beta2, len(down_line) - 2, blade_at_start=True)
     room = n_blade // 2
     return m1, min(max(m2, m1 - room), m1 + room)
+
+
+def _extension_rows(block: int, p: _Passage, ni: int) -> tuple:
+    """Cell rows of the passage block in the inflow and outflow extensions (both walls periodic)."""
+    return (block, (0, min(p.i_le, p.j_le) - 1)), (block, (max(p.i_te, p.j_te), ni - 2))
 
 
 def _least_skew(build, candidates, notes):
@@ -712,7 +722,7 @@ def _o_type(placed, upper, lower, s, chord, gamma, beta1, beta2, n_rest, upstrea
         ends = (0, corner, 2 * n - 2 - corner, 2 * n - 2)
         walls = [("jmin", (a, b)) for a, b in zip(ends[:-1], ends[1:])]
     return CascadeGrid(multi, placed, chord, s, gamma, beta1, beta2, "O", first_cell, walls,
-                       None, time.perf_counter() - start, notes, base, shift)
+                       None, time.perf_counter() - start, notes, base, shift, _extension_rows(1, p, ni))
 
 
 def _c_type(placed, s, chord, gamma, beta1, beta2, n, n_rest, upstream, downstream, nj, first_cell, thickness,
@@ -816,8 +826,11 @@ def _c_type(placed, s, chord, gamma, beta1, beta2, n, n_rest, upstream, downstre
     multi = MultiBlockGrid(blocks, connections, boundaries)
     multi.check(1e-12)
     _shift_note(notes, shift)
+    # Behind the TE the H block lies between the two wakes' outer lines.
+    wake = max(h_le + total - n_wake - split, p.j_le + split - (n_wake - 1))
+    extensions = ((1, (0, min(h_le, p.j_le) - 1)), (1, (wake, h_end - 1)))
     return CascadeGrid(multi, placed, chord, s, gamma, beta1, beta2, "C", first_cell, [("jmin", wall)], None,
-                       time.perf_counter() - start, notes, base, shift)
+                       time.perf_counter() - start, notes, base, shift, extensions)
 
 
 def _inner_block_note(notes: list[str], kind: str) -> None:

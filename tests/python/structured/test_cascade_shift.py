@@ -1,0 +1,240 @@
+"""Index-shifted periodic matching of cascade passage grids (cascade_shift.py): point i of the
+lower periodic line paired with point i + m of the upper one, so that the lines across the inflow
+and outflow extensions run nearly normal to the flow."""
+
+import json
+import math
+
+import numpy as np
+import pytest
+from test_airfoil_grids import corner_cross_products
+
+import meshloom
+from meshloom.cli import main
+from meshloom.io import read_cgns, write_cgns
+from meshloom.structured import naca
+from meshloom.structured.cascade import cascade_grid
+from meshloom.structured.cascade_shift import best_shift, deviations, resolve_shift, shifted_pairs
+from meshloom.structured.multiblock import face_points
+from meshloom.structured.quality import grid_quality
+
+COMPRESSOR = dict(inlet_angle=45, outlet_angle=15)  # NACA 6412, pitch 0.8 (stagger 30)
+# The cases of the comparison (benchmarks/cascade_shift.py): blade, pitch, angles.
+CASES = [("6412", 0.8, COMPRESSOR), ("6412", 1.0, dict(stagger=30)), ("0012", 1.0, dict(stagger=45)),
+         ("0012", 0.9, dict(stagger=-40)), ("6412", 1.0, dict(stagger=60)),
+         ("6412", 0.8, dict(inlet_angle=20, outlet_angle=-60)),
+         ("6412", 0.9, dict(inlet_angle=0, outlet_angle=-65, stagger=-35))]
+
+
+@pytest.fixture(scope="module")
+def rows():
+    """Default (auto) and axial grids of the compressor row for every topology, a turbine-like row
+    (negative shifts) and a blunt trailing edge (the downstream pair spans two blocks)."""
+    out = {}
+    for topology in ("H", "O", "C"):
+        for shift in ("auto", "none"):
+            out[topology, shift] = cascade_grid("6412", 0.8, topology=topology, periodic_shift=shift, **COMPRESSOR)
+    out["turbine"] = cascade_grid("0012", 0.9, stagger=-40)
+    out["blunt"] = cascade_grid(naca("6412", n=1001, sharp_te=False), 0.8, **COMPRESSOR)
+    out["blunt-negative"] = cascade_grid(naca("6412", n=1001, sharp_te=False), 0.8, periodic_shift=(3, -4),
+                                         **COMPRESSOR)
+    return out
+
+
+SHIFTED = [("H", "auto"), ("O", "auto"), ("C", "auto"), "turbine", "blunt", "blunt-negative"]
+
+
+def test_auto_shifts_the_staggered_rows(rows):
+    assert rows["H", "auto"].shift[0] > 0 and rows["H", "auto"].shift[1] > 0   # flow toward +y: partner upstream
+    assert rows["turbine"].shift[0] < 0 and rows["turbine"].shift[1] < 0       # toward -y
+    for topology in ("O", "C"):
+        assert rows[topology, "auto"].shift[1] > 0
+    for topology in ("H", "O", "C"):
+        assert rows[topology, "none"].shift == (0, 0)
+        assert rows[topology, "auto"].report()["periodic_shift"] == list(rows[topology, "auto"].shift)
+
+
+def test_extension_skew_drops_below_the_measured_figures(rows):
+    # Measured with the default auto shifts (H: (12, 6)); the axial grids have 61 and 23 deg.
+    h, h_old = rows["H", "auto"].report(), rows["H", "none"].report()
+    assert h["max_skew_deg_inflow"] < 50 < h_old["max_skew_deg_inflow"]
+    assert h["max_skew_deg_outflow"] < 15 < h_old["max_skew_deg_outflow"]
+    assert h["median_skew_deg"] < 0.7 * h_old["median_skew_deg"]
+    for topology in ("O", "C"):  # only the outflow is shifted here (see the module documentation)
+        new, old = rows[topology, "auto"].report(), rows[topology, "none"].report()
+        assert new["max_skew_deg_outflow"] < old["max_skew_deg_outflow"]
+        assert new["median_skew_deg"] < 0.7 * old["median_skew_deg"]
+    turbine, turbine_old = rows["turbine"].report(), cascade_grid("0012", 0.9, stagger=-40,
+                                                                  periodic_shift="none").report()
+    assert turbine["max_skew_deg_inflow"] < 50 < turbine_old["max_skew_deg_inflow"]
+    assert turbine["max_skew_deg_outflow"] < 50 < turbine_old["max_skew_deg_outflow"]
+
+
+@pytest.mark.parametrize("code,pitch,angles", CASES)
+def test_auto_never_makes_the_worst_passage_cell_worse(code, pitch, angles):
+    for topology in ("H", "O", "C"):
+        try:
+            old = cascade_grid(code, pitch, topology=topology, periodic_shift="none", **angles)
+        except meshloom.MeshingError:
+            continue  # the axial grid folds; auto may or may not find a shifted one that does not
+        new = cascade_grid(code, pitch, topology=topology, **angles)
+        passage = 0 if topology == "H" else 1
+        skew = [np.nanmax(grid_quality(g.multiblock.blocks[passage]).fields["max_angle_deviation_deg"])
+                for g in (new, old)]
+        assert skew[0] <= skew[1] + 1e-9, (topology, new.shift)
+        assert new.report()["folded_cells"] == 0
+
+
+@pytest.mark.parametrize("case", SHIFTED)
+def test_no_block_folds(rows, case):
+    result = rows[case]
+    assert result.shift != (0, 0)
+    for b in result.multiblock.blocks:
+        assert corner_cross_products(b.points).min() > 0, b.name
+    assert result.report()["folded_cells"] == 0
+    passage = result.multiblock.blocks[0 if result.topology == "H" else 1]
+    assert passage.index_shape == (161, 49)  # ni x nj whatever the shift
+
+
+@pytest.mark.parametrize("case", SHIFTED)
+def test_periodic_points_are_one_pitch_apart_with_the_offset(rows, case):
+    result = rows[case]
+    m1, m2 = result.shift
+    periodic = {c.name: c for c in result.multiblock.connections if c.translation is not None
+                and c.name.startswith("periodic")}
+    up = periodic["periodic_upstream"]
+    assert up.range_b[0] - up.range_a[0] == m1 and up.range_b[1] - up.range_a[1] == m1
+    if result.topology == "H" and result.base is None:
+        down = periodic["periodic_downstream"]
+        assert down.range_b[0] - down.range_a[0] == m2
+    for c in periodic.values():
+        a, b = c.faces(result.multiblock.blocks)  # A's points + the translation, B's points
+        assert np.abs(a - b).max() <= 1e-12
+        assert abs(abs(c.translation[1]) - result.pitch) < 1e-15 and c.translation[0] == 0.0
+    assert result.report()["periodic_max_mismatch"] <= 1e-12
+
+
+@pytest.mark.parametrize("case", SHIFTED)
+def test_connections_and_patches_cover_every_edge_once(rows, case):
+    """Every connected point pair coincides (after the translation), and along every face each
+    segment is either connected or a (non-periodic) boundary patch, never both or neither (saw
+    teeth included); periodic patches lie on periodic connections."""
+    multi = rows[case].multiblock
+    multi.check(1e-12)
+    blocks = multi.blocks
+    faces = [(n, f) for n, b in enumerate(blocks) for f in ("imin", "imax", "jmin", "jmax")]
+    cover = {key: np.zeros(face_points(blocks[key[0]], key[1]).shape[0] - 1, int) for key in faces}
+    periodic = {key: np.zeros_like(cover[key]) for key in faces}
+    for c in multi.connections:
+        (ra,), (rb,) = c.ranges(blocks)
+        for key, (first, last) in (((c.block_a, c.face_a), ra), ((c.block_b, c.face_b), rb)):
+            cover[key][first:last] += 1
+            periodic[key][first:last] += c.translation is not None
+    for p in multi.boundaries:
+        first, last = (0, len(cover[p.block, p.face])) if p.range is None else p.range
+        if p.kind == "periodic":
+            assert np.all(periodic[p.block, p.face][first:last] == 1), p
+        else:
+            cover[p.block, p.face][first:last] += 1
+    for key, count in cover.items():
+        assert np.all(count == 1), (blocks[key[0]].name, key[1], np.flatnonzero(count != 1))
+
+
+def test_saw_teeth_are_inflow_and_outflow(rows):
+    result = rows["H", "auto"]
+    m1, m2 = result.shift
+    ni = result.grid.index_shape[0]
+    patches = {(p.face, p.range): p.kind for p in result.multiblock.boundaries}
+    assert patches["jmax", (0, m1)] == "inflow"            # the upper line runs m1 points past the inlet
+    assert patches["jmin", (ni - 1 - m2, ni - 1)] == "outflow"
+    g = result.grid.points
+    # The lines across the inflow extension run near the normal to the flow (45 deg) ...
+    d = g[5, -1] - g[5, 0]
+    assert abs(math.degrees(math.atan2(d[1], d[0])) - 135) < 20
+    # ... where the axial grid's are tangential (90 deg).
+    d = rows["H", "none"].grid.points[5, -1] - rows["H", "none"].grid.points[5, 0]
+    assert math.degrees(math.atan2(d[1], d[0])) == pytest.approx(90, abs=1e-9)
+
+
+@pytest.mark.parametrize("case", [("H", "auto"), ("O", "auto"), ("C", "auto"), "turbine", "blunt-negative"])
+def test_cgns_round_trip_passes_cgnscheck(rows, case, tmp_path, cgnscheck):
+    result = rows[case]
+    path = tmp_path / "shifted.cgns"
+    write_cgns(path, result.multiblock)
+    back = read_cgns(path)
+    assert [b.index_shape for b in back.blocks] == [b.index_shape for b in result.multiblock.blocks]
+    by_name = {c.name: c for c in back.connections}
+    assert len(by_name) == len(result.multiblock.connections)
+    for c in result.multiblock.connections:
+        r = by_name[c.name]  # the shifted PointRange / PointRangeDonor come back (either side first)
+        sides = lambda x, blocks: {(x.block_a, x.face_a, x.ranges(blocks)[0]),  # noqa: E731
+                                   (x.block_b, x.face_b, x.ranges(blocks)[1])}
+        assert sides(r, back.blocks) == sides(c, result.multiblock.blocks)
+        assert back.mismatch(r) <= 1e-12
+    assert sorted((p.block, p.face, p.kind) for p in back.boundaries) == \
+        sorted((p.block, p.face, p.kind) for p in result.multiblock.boundaries)
+    cgnscheck(path)
+
+
+def test_explicit_shifts_are_kept():
+    r = cascade_grid("6412", 0.8, periodic_shift=(4, 3), **COMPRESSOR)
+    assert r.shift == (4, 3)
+    both = cascade_grid("6412", 0.8, periodic_shift=2, **COMPRESSOR)
+    assert both.shift == (2, 2)
+    assert both.walls[1][1][0] - both.walls[0][1][0] == 2  # blade 1's LE two points later
+
+
+@pytest.mark.parametrize("bad", ["sideways", 1.5, True, (1, 2, 3), ("a", 1), [1.0, 2], None])
+def test_bad_shift_values_raise_input_error(bad):
+    with pytest.raises(meshloom.InputError, match="periodic_shift"):
+        cascade_grid("6412", 0.8, periodic_shift=bad, **COMPRESSOR)
+
+
+def test_shifts_larger_than_the_extensions_raise_input_error():
+    with pytest.raises(meshloom.InputError, match="periodic shift"):
+        cascade_grid("6412", 0.8, periodic_shift=(-200, 0), **COMPRESSOR)
+    with pytest.raises(meshloom.InputError, match="periodic shift"):
+        cascade_grid("6412", 0.8, periodic_shift=(0, 300), **COMPRESSOR)
+    with pytest.raises(meshloom.InputError, match="even"):
+        cascade_grid("6412", 0.8, topology="O", periodic_shift=(0, 3), **COMPRESSOR)
+
+
+def test_resolve_shift():
+    assert resolve_shift("auto") == "auto" and resolve_shift(" None ") == (0, 0)
+    assert resolve_shift(3) == (3, 3) and resolve_shift((2, -5)) == (2, -5) and resolve_shift(np.int64(1)) == (1, 1)
+
+
+def test_best_shift_makes_uniformly_spaced_lines_normal():
+    # A straight line along 30 deg with spacing h: the normal from a point meets the line one pitch
+    # up s sin(30 deg) upstream, so m = s sin(beta) / h pairs every point exactly.
+    h, s, beta = 0.05, 1.0, 30.0
+    d = np.array([math.cos(math.radians(beta)), math.sin(math.radians(beta))])
+    line = np.arange(41)[:, None] * h * d
+    m = best_shift(line, s, beta, 30, blade_at_start=False)
+    assert m == 10
+    assert deviations(line, s, beta, m, False).max() < 1e-9
+    assert deviations(line, s, beta, 0, False).min() == pytest.approx(beta)
+    down = line * [1.0, -1.0]  # along -30 deg: the partner lies downstream
+    assert best_shift(down, s, -beta, 30, blade_at_start=True) == -10
+
+
+def test_shifted_pairs_ranges():
+    up, down, teeth = shifted_pairs(10, 30, 50, 3, -2)
+    assert up == ((0, 10), (3, 13)) and down == ((30, 50), (28, 48))
+    assert teeth == [("jmax", (0, 3), "inflow"), ("jmax", (48, 50), "outflow")]
+    up, down, teeth = shifted_pairs(10, 30, 50, -3, 2)
+    assert up == ((3, 10), (0, 7)) and down == ((30, 48), (32, 50))
+    assert teeth == [("jmin", (0, 3), "inflow"), ("jmin", (48, 50), "outflow")]
+
+
+def test_cli_periodic_shift(tmp_path, capsys):
+    out = tmp_path / "row.x"
+    assert main(["cascade", "--naca", "6412", "--pitch", "0.8", "--inlet-angle", "45", "--outlet-angle", "15",
+                 "--periodic-shift", "4,3", "-o", str(out)]) == 0
+    assert json.loads((tmp_path / "row-report.json").read_text())["periodic_shift"] == [4, 3]
+    assert main(["cascade", "--naca", "6412", "--pitch", "0.8", "--stagger", "30", "--periodic-shift", "none",
+                 "-o", str(out)]) == 0
+    assert json.loads((tmp_path / "row-report.json").read_text())["periodic_shift"] == [0, 0]
+    assert main(["cascade", "--naca", "6412", "--pitch", "0.8", "--stagger", "30", "--periodic-shift", "lots",
+                 "-o", str(out)]) != 0
+    assert "periodic_shift" in capsys.readouterr().err
