@@ -33,6 +33,14 @@ the wake cut is a connection of the block with itself) inside an H block from th
 outlet. The inner block's outer line is shared point for point with the H block: its upper half
 on the H block's j = 0 line, its lower half (one pitch up, a periodic connection) on j = nj - 1.
 
+Periodic shift (cascade_shift.py, the default): the periodic pairs are matched with an index
+offset per extension, point i of the lower line with point i + m of the upper one, so that the
+lines across the passage run nearly normal to the flow instead of along the pitch. The upper wall
+then has m2 - m1 more points than the lower (the H-grid's pressure side is redistributed with that
+count; around an O or C block the outer line is split that many points off the middle), and at
+each blade edge the two walls' corners are at different i: every cut between them follows the two
+corners' bisectors, so the cuts run side by side.
+
 Blunt trailing edges (cascade_blunt.py): the O block's wall loop takes in the base and starts at
 its middle point, where the outer line's halves meet. C- and H-type passages continue a line from
 each TE point to the outlet (both ending on the outlet plane) and a base block fills the strip
@@ -285,6 +293,14 @@ def cascade_grid(blade, pitch: float, *, chord: float = 1.0, stagger: float | No
         O block of ``o_layers`` points (default nj // 2) and ``o_thickness`` chords around the blade,
         marched by the hyperbolic solver with the first cell at the wall, inside an H block of ni x nj
         points built as the H-grid around the O block's outer line; see ``_o_type``).
+    periodic_shift: how the periodic points are paired (see cascade_shift.py). "auto" (default):
+        point i of the lower periodic line with point i + m of the upper one, m per extension from
+        the flow angle, pitch and spacing, so that the lines across the extensions run nearly
+        normal to the flow (the inlet and outlet become saw-toothed: the points of one line past
+        the other's end are inflow / outflow); the shifted grid is kept only if its worst passage
+        cell is no worse than the axial grid's, else the axial one. "none": i <-> i (axial inlet and
+        outlet, cells skewed by the flow angle). An integer m for both extensions, or a pair (m1, m2)
+        for the upstream and downstream ones (O and C types: m2 - m1 even).
     Raises InputError for impossible input (naming it) and MeshingError if the grid would fold.
     """
     topology = str(topology).upper()
@@ -670,15 +686,15 @@ def _o_type(placed, upper, lower, s, chord, gamma, beta1, beta2, n_rest, upstrea
         if (m2 - m1) % 2 or abs(m2 - m1) // 2 > n - 9:
             raise InputError(f"periodic shift {shift}: around an O block the two offsets must differ by an even "
                              f"number of points, at most {2 * (n - 9)} here")
-        # The outer line is split at the TE and opposite the LE, moved by (m2 - m1) / 2 points so
-        # that its lower half, the upper wall, has m2 - m1 more points than its upper half.
+        # The outer line is split at the TE and opposite the LE, the front split moved by (m2 - m1) / 2
+        # points so that its lower half, the upper wall, has m2 - m1 more points than its upper half.
+        # (Moving the rear split instead, off the TE, folded the tail in every case tried.)
         split = n - 1 + (m2 - m1) // 2
         o_upper, o_lower = outer[split:2 * n - 1], outer[:split + 1][::-1]  # front -> rear
         # The extensions get the points the lower wall took from the upper: ni in all.
         return _passage_block(o_upper, o_lower, s, chord, gamma, beta1, beta2, n_rest + (m2 - m1) // 2, upstream,
-                              downstream,
-                              ds(o_upper[1], o_upper[0]), ds(o_upper[-1], o_upper[-2]), nj, spacing, nose,
-                              orthogonal, progress, trial_notes, shift=shift), split
+                              downstream, ds(o_upper[1], o_upper[0]), ds(o_upper[-1], o_upper[-2]), nj, spacing,
+                              nose, orthogonal, progress, trial_notes, shift=shift), split
 
     if shift == "auto":  # from the spacings of the unshifted halves; the split moves by a few points only
         m1, m2 = _auto_shifts(outer[n - 1], outer[0], s, chord, beta1, beta2, n_rest, upstream, downstream,
