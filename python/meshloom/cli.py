@@ -485,13 +485,15 @@ def build_parser() -> argparse.ArgumentParser:
                    help="O and C topologies: thickness of the block around the blade, chords [0.1]")
     p.add_argument("--linear", action="store_true",
                    help="linear TFI only (no Hermite blending: walls not orthogonal, first cell approximate)")
-    p.add_argument("--periodic-shift", default="auto",
+    p.add_argument("--periodic-shift", default="auto", metavar="auto|none|M|M1,M2",
                    help="index offset of the periodic point pairs: point i of the lower periodic line is matched "
-                        "with point i + M of the upper one (one pitch up), so that the lines across the inflow and "
-                        "outflow extensions run nearly normal to the flow instead of tangentially (less skew; the "
-                        "inlet and outlet become saw-toothed). auto: chosen per extension from the flow angle, "
-                        "pitch and spacing; none: i <-> i (axial inlet and outlet); M or M1,M2: given offsets "
-                        "(upstream, downstream) [auto]")
+                        "with point i + M of the upper one (still one pitch up), so that the lines across the "
+                        "inflow and outflow extensions run nearly normal to the flow instead of along the pitch "
+                        "(less skew; the inlet and outlet become saw-toothed, their parts along the periodic lines "
+                        "inflow/outflow). auto: offsets per extension from the flow angle, pitch and spacing, kept "
+                        "only where the worst passage cell is no worse than with none; none: i <-> i (axial inlet "
+                        "and outlet, the old matching); M: both extensions; M1,M2: upstream, downstream (O and C "
+                        "topologies: M2 - M1 even) [auto]")
     p.add_argument("-o", "--output", required=True, help="grid file to write")
     p.add_argument("--format", default="plot3d-ascii", choices=["plot3d-ascii", "plot3d", "cgns", "su2"],
                    help="grid file format; cgns and su2 carry the boundary conditions (and cgns the periodic "

@@ -372,7 +372,7 @@ def cascade_grid(blade, pitch: float, *, chord: float = 1.0, stagger: float | No
     if shift == "auto":
         m1, m2 = _auto_shifts(upper[0], upper[-1], s, chord, beta1, beta2, n_rest, upstream, downstream,
                               le_ds * chord, te_ds * chord, n_blade)
-        shift, (p, placed) = _least_skew(build, [(m1, m2), (0, m2), (0, 0)], notes)
+        shift, (p, placed) = _least_skew(build, _candidates(m1, m2, parity=False), notes)
     else:
         p, placed = build(shift, notes)
     m1, m2 = shift
@@ -403,8 +403,8 @@ def cascade_grid(blade, pitch: float, *, chord: float = 1.0, stagger: float | No
                                     range_b=(0, top_range[1] - top_range[0]), translation=(0.0, -s))
         connections.append(Connection(0, "jmin", 1, "jmax", (1,), "base-upper", range_a=(i_te, ni - 1),
                                       range_b=(0, n_down - 1)))
-        downstream_part = lambda b: b.range is not None and b.kind != "wall" and b.range[0] >= min(i_te, p.j_te)  # noqa: E731
-        boundaries = [b for b in boundaries if not downstream_part(b)]
+        behind = min(i_te, p.j_te)  # the passage's patches behind the TE give way to the base block's
+        boundaries = [b for b in boundaries if b.range is None or b.kind == "wall" or b.range[0] < behind]
         boundaries.append(BoundaryPatch(0, "jmax", "periodic", "periodic_upper", range=top_range))
         boundaries += [BoundaryPatch(1, "imin", "wall", "blade"), BoundaryPatch(1, "imax", "outflow", "outlet"),
                        BoundaryPatch(1, "jmin", "periodic", "periodic_lower",
@@ -446,13 +446,25 @@ def _extension_rows(block: int, p: _Passage, ni: int) -> tuple:
     return (block, (0, min(p.i_le, p.j_le) - 1)), (block, (max(p.i_te, p.j_te), ni - 2))
 
 
+def _candidates(m1: int, m2: int, parity: bool) -> list[tuple[int, int]]:
+    """Shifts to try: the offsets from the flow angles, then less upstream shift (half, none: the
+    lines between the two blades' leading edges suffer most from it), then the axial matching.
+    ``parity``: keep m2 - m1 even (the O and C blocks' outer line is split in two halves)."""
+    half = m1 // 2 if m1 >= 0 else -(-m1 // 2)
+    out = [(m1, m2), (half, m2), (0, m2)]
+    if parity:
+        out = [(a, b - (b - a) % 2) for a, b in out]
+    return out + [(0, 0)]
+
+
 def _least_skew(build, candidates, notes):
     """(shift, build's result) of the candidate shift whose passage block has the least largest
     skew (the first of equals). The offsets from the flow angle and spacing give the least skew in
     the extensions, but at the blade's edges the lines between the two walls' corners may be worse
     than unshifted ones (a fine LE spacing, a round O block's front): the old matching (the last
     candidate) is always tried, so "auto" never makes the worst cell worse. ``build(shift, notes)``
-    returns a tuple whose first item is the _Passage; errors of every candidate: the last one's."""
+    returns a tuple whose first item is the _Passage; if every candidate fails, the last one's
+    error is raised (the unshifted grid's, as without a shift)."""
     best, error = None, None
     for shift in dict.fromkeys(candidates):
         trial_notes: list[str] = []
@@ -700,7 +712,7 @@ def _o_type(placed, upper, lower, s, chord, gamma, beta1, beta2, n_rest, upstrea
         m1, m2 = _auto_shifts(outer[n - 1], outer[0], s, chord, beta1, beta2, n_rest, upstream, downstream,
                               ds(outer[n], outer[n - 1]), ds(outer[1], outer[0]), n)
         m2 -= (m2 - m1) % 2  # the halves differ by an even count
-        shift, (p, split) = _least_skew(build, [(m1, m2), (0, m2 - m2 % 2), (0, 0)], notes)
+        shift, (p, split) = _least_skew(build, _candidates(m1, m2, parity=True), notes)
     else:
         p, split = build(shift, notes)
     m1, m2 = shift
@@ -799,7 +811,7 @@ def _c_type(placed, s, chord, gamma, beta1, beta2, n, n_rest, upstream, downstre
                               ds(outer[i_le + 1], outer[i_le]), te_ds, n, to_outlet=True,
                               down_line=outer[total - n_wake:])
         m2 += (m1 - m2) % 2  # the branches differ by an even count
-        shift, (p, split) = _least_skew(build, [(m1, m2), (0, m2 - m2 % 2), (0, 0)], notes)
+        shift, (p, split) = _least_skew(build, _candidates(m1, m2, parity=True), notes)
     else:
         p, split = build(shift, notes)
     m1, m2 = shift

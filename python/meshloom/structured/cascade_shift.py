@@ -14,6 +14,13 @@ periodic partner and are part of the inflow (outflow) boundary, a saw tooth whos
 the inlet line across the passage. The spacing of an extension grows from the blade toward the
 inlet, so no single m makes every line normal; ``best_shift`` picks the one with the smallest
 largest deviation of the straight lines from the normal.
+
+At a blade's edges the two walls' corners are then m points apart in i, and the lines between
+them run from one blade's nose to the periodic line just ahead of the next blade's (cascade.py
+builds them along the corners' bisectors). Where the edges are clustered (fine LE spacing, the
+round front of an O or C block) these lines can be worse than the unshifted ones, so cascade.py
+builds the passage with the offsets, with half and with none of the upstream one, and unshifted,
+and keeps the one whose worst cell is least skewed: "auto" never makes the worst cell worse.
 """
 from __future__ import annotations
 
@@ -24,7 +31,7 @@ import numpy as np
 
 from .._core import InputError
 
-__all__ = ["resolve_shift", "best_shift", "shifted_pairs"]
+__all__ = ["resolve_shift", "deviations", "best_shift", "shifted_pairs"]
 
 
 def resolve_shift(value) -> str | tuple[int, int]:
