@@ -51,9 +51,11 @@ def run() -> list[str]:
                     lines.append(f"| {label} | {topology} | {shift} | - | - | - | folds (MeshingError) | "
                                  "- | - | - | - | - | - |")
                     continue
-                anchor = t if anchor is None else anchor
+                if shift == "none":
+                    anchor = t
                 m1, m2 = r["periodic_shift"]
-                lines.append(f"| {label} | {topology} | {shift} | {m1}, {m2} | {t:.3f} | {t / anchor:.2f} | "
+                ratio = f"{t / anchor:.2f}" if anchor else "-"
+                lines.append(f"| {label} | {topology} | {shift} | {m1}, {m2} | {t:.3f} | {ratio} | "
                              f"{r['folded_cells']} | {r['max_skew_deg_inflow']:.1f} | "
                              f"{r['max_skew_deg_outflow']:.1f} | {r['passage_skew']:.1f} | "
                              f"{r['max_skew_deg']:.1f} | {r['median_skew_deg']:.1f} | "

@@ -238,3 +238,16 @@ def test_cli_periodic_shift(tmp_path, capsys):
     assert main(["cascade", "--naca", "6412", "--pitch", "0.8", "--stagger", "30", "--periodic-shift", "lots",
                  "-o", str(out)]) != 0
     assert "periodic_shift" in capsys.readouterr().err
+
+
+def test_su2_markers_take_the_saw_teeth(rows, tmp_path):
+    from meshloom.io import write_su2
+
+    result = rows["H", "auto"]
+    m1, m2 = result.shift
+    nj = result.grid.index_shape[1]
+    write_su2(tmp_path / "row.su2", result.multiblock)
+    text = (tmp_path / "row.su2").read_text().split()
+    counts = {text[k + 1]: int(text[k + 3]) for k, word in enumerate(text) if word == "MARKER_TAG="}
+    assert counts["inlet"] == nj - 1 + m1 and counts["outlet"] == nj - 1 + m2
+    assert counts["periodic_lower"] == counts["periodic_upper"]  # every periodic edge has its partner
