@@ -354,6 +354,7 @@ def cascade_grid(blade, pitch: float, *, chord: float = 1.0, stagger: float | No
     if topology == "O":
         return _o_type(placed, upper, lower, s, chord, gamma, beta1, beta2, n_rest, upstream, downstream, nj,
                        first_cell, o_thickness, o_layers, nose, orthogonal, progress, notes, start, pitch, base, shift)
+
     def build(shift, trial_notes):
         m1, m2 = shift
         walls = lower, placed
