@@ -7,10 +7,14 @@ namespace meshloom::bindings {
 
 void bind_elliptic_3d(py::module_& m) {
   m.def("elliptic_3d", [](const py::handle& initial, std::array<bool, 3> periodic, bool interior_control,
-                          int smoothing_passes, double tolerance, int max_iterations, py::object progress) {
+                          int smoothing_passes, double tolerance, int max_iterations, py::object progress,
+                          const std::vector<int>& walls, double wall_decay, double first_cell) {
     auto grid = to_grid3(initial, "initial grid");
     structured::Elliptic3dOptions o;
     o.periodic = periodic;
+    for (int w : walls) o.walls.push_back(static_cast<structured::BlockFace>(w));  // range checked in C++
+    o.wall_decay = wall_decay;
+    o.first_cell = first_cell;
     o.interior_control = interior_control;
     o.smoothing_passes = smoothing_passes;
     o.tolerance = tolerance;
@@ -27,12 +31,18 @@ void bind_elliptic_3d(py::module_& m) {
     out["residual"] = r.residual;
     out["initial_residual"] = r.initial_residual;
     out["converged"] = r.converged;
+    out["wall_points"] = r.wall_points;
+    out["wall_angle_max_deg"] = r.wall_angle_max_deg;
+    out["first_cell_max_error"] = r.first_cell_max_error;
     out["points"] = to_numpy(std::move(r.grid));
     return out;
   }, py::arg("initial"), py::arg("periodic"), py::arg("interior_control"), py::arg("smoothing_passes"),
-     py::arg("tolerance"), py::arg("max_iterations"), py::arg("progress"),
-     "3-D elliptic (Winslow) solve from a float64 (ni, nj, nk, 3) initial grid (copied); returns a dict with "
-     "points (float64 (ni, nj, nk, 3)), iterations, linear_iterations, residual, initial_residual, converged.");
+     py::arg("tolerance"), py::arg("max_iterations"), py::arg("progress"), py::arg("walls") = std::vector<int>{},
+     py::arg("wall_decay") = 0.4, py::arg("first_cell") = 0.0,
+     "3-D elliptic (Winslow) solve from a float64 (ni, nj, nk, 3) initial grid (copied); walls: face numbers "
+     "0..5 (i min, i max, j min, j max, k min, k max) under wall control. Returns a dict with points (float64 "
+     "(ni, nj, nk, 3)), iterations, linear_iterations, residual, initial_residual, converged, wall_points, "
+     "wall_angle_max_deg, first_cell_max_error.");
 }
 
 }  // namespace meshloom::bindings

@@ -229,6 +229,8 @@ Elliptic3dResult elliptic_3d(const Grid3& initial, const Elliptic3dOptions& o) {
   require(o.tolerance > 0, "tolerance must be positive");
   require(o.max_iterations > 0, "max_iterations must be positive");
   require(o.smoothing_passes >= 0, "smoothing_passes must be >= 0");
+  require(std::isfinite(o.wall_decay) && o.wall_decay >= 0, "wall_decay must be >= 0");
+  require(std::isfinite(o.first_cell) && o.first_cell >= 0, "first_cell must be >= 0 (0 keeps the initial heights)");
   Solver S;
   S.n = {initial.ni, initial.nj, initial.nk};
   S.periodic = o.periodic;
@@ -241,6 +243,19 @@ Elliptic3dResult elliptic_3d(const Grid3& initial, const Elliptic3dOptions& o) {
     S.m[d] = S.periodic[d] ? S.n[d] - 1 : S.n[d] - 2;
   }
   require(S.n[0] * S.n[1] * S.n[2] < (std::size_t(1) << 31), "elliptic_3d: the grid is too large");
+  std::vector<BlockFace> walls = o.walls;
+  std::sort(walls.begin(), walls.end());
+  require(std::adjacent_find(walls.begin(), walls.end()) == walls.end(), "walls: a face is listed twice");
+  for (BlockFace w : walls) {
+    const int f = int(w);
+    require(f >= 0 && f < 6, "walls: unknown face " + std::to_string(f));
+    const std::size_t d = std::size_t(f / 2);
+    require(!S.periodic[d], std::string("walls: the ") + names[d] + " faces of a periodic " + names[d] +
+                                " are its cut, not a wall");
+    const bool both = std::count_if(walls.begin(), walls.end(), [&](BlockFace v) { return int(v) / 2 == int(d); }) == 2;
+    require(!both || S.n[d] >= 4, std::string("walls on both ") + names[d] + " faces need at least 4 points in " +
+                                      names[d] + ", got " + std::to_string(S.n[d]));
+  }
   const std::size_t N = S.n[0] * S.n[1] * S.n[2];
   S.p.resize(N);
   double scale = 0;
@@ -296,6 +311,7 @@ Elliptic3dResult elliptic_3d(const Grid3& initial, const Elliptic3dOptions& o) {
   S.ctl.assign(N, Vec3{0, 0, 0});
   if (o.interior_control)
     for (std::size_t u = 0; u < n; ++u) S.ctl[points[u]] = S.inverse_control(stencils[u]);
+  const std::vector<Vec3> ctl_exact = S.ctl;
   {
     std::vector<Vec3> next;
     for (int pass = 0; pass < o.smoothing_passes && o.interior_control; ++pass) {
@@ -316,9 +332,151 @@ Elliptic3dResult elliptic_3d(const Grid3& initial, const Elliptic3dOptions& o) {
     }
   }
 
+  // Wall points: per face its master points off the face's edges, each with the line of points
+  // going off the wall, the wall normal on the grid's side and the requested height.
+  struct WallPoint {
+    std::size_t c, d;  // the wall point; its line runs along index direction d
+    long step;         // flat-index step of the line away from the wall
+    Vec3 normal;       // unit wall normal, into the grid
+    double height;     // requested first-point height
+    Eigen::Matrix3d K, K_inv;  // first-point displacement per unit correction of P, Q, R
+    std::vector<Vec3> reach;   // per index l off the wall: decay times the tangential scaling
+  };
+  std::vector<WallPoint> wall;
+  const std::array<long, 3> stride{long(S.n[1] * S.n[2]), long(S.n[2]), 1};
+  const double corner_turn = 60 * M_PI / 180;  // turn of the wall between neighbours that makes a corner
+  std::vector<int> claims(N, 0);               // wall lines whose first point this is
+  for (BlockFace w : walls) {
+    const std::size_t d = std::size_t(int(w) / 2), e1 = (d + 1) % 3, e2 = (d + 2) % 3;
+    const bool at_max = int(w) % 2 == 1;
+    const long side = at_max ? -1 : 1;
+    const std::size_t before = wall.size();
+    std::array<std::size_t, 3> c{};
+    c[d] = at_max ? S.n[d] - 1 : 0;
+    for (std::size_t a = S.first[e1]; a < S.first[e1] + S.m[e1]; ++a)
+      for (std::size_t b = S.first[e2]; b < S.first[e2] + S.m[e2]; ++b) {
+        c[e1] = a;
+        c[e2] = b;
+        WallPoint p;
+        p.c = S.at(c[0], c[1], c[2]);
+        p.d = d;
+        p.step = side * stride[d];
+        const Vec3& centre = S.p[p.c];
+        auto neighbour = [&](std::size_t e, long by) {
+          std::array<long, 3> q{long(c[0]), long(c[1]), long(c[2])};
+          q[e] += by;
+          return S.p[S.master(q)];
+        };
+        bool corner = false;
+        Vec3 t[3];
+        for (std::size_t e : {e1, e2}) {
+          const Vec3 ahead = sub(neighbour(e, 1), centre), behind = sub(centre, neighbour(e, -1));
+          corner = corner || dot(ahead, behind) < std::cos(corner_turn) * std::sqrt(dot(ahead, ahead) * dot(behind, behind));
+          t[e] = sub(neighbour(e, 1), neighbour(e, -1));
+        }
+        if (corner) continue;
+        const Vec3 a_d = cross(t[e1], t[e2]);
+        const double scale_n = sign * double(side) / std::sqrt(dot(a_d, a_d));
+        p.normal = {a_d[0] * scale_n, a_d[1] * scale_n, a_d[2] * scale_n};
+        const Vec3 first = sub(S.p[std::size_t(long(p.c) + p.step)], centre);
+        const double h = dot(first, p.normal);
+        if (!(h > 0))
+          throw InputError("elliptic_3d: the initial grid's first point off wall point " +
+                           cell_text({c[0], c[1], c[2]}) + " is not on the grid's side of the wall");
+        p.height = o.first_cell > 0 ? o.first_cell : h;
+        ++claims[std::size_t(long(p.c) + p.step)];
+        wall.push_back(std::move(p));
+      }
+    require(wall.size() > before, std::string("walls: face ") + (at_max ? "max " : "min ") + names[d] +
+                                      " has no wall point under control (all on edges or corners)");
+  }
+  // Where two walls meet, a first point belongs to both lines: neither holds it.
+  wall.erase(std::remove_if(wall.begin(), wall.end(),
+                            [&](const WallPoint& p) { return claims[std::size_t(long(p.c) + p.step)] > 1; }),
+             wall.end());
+  const std::size_t nw = wall.size();
+  std::vector<double> decay(*std::max_element(S.n.begin(), S.n.end()), 0.0);
+  for (std::size_t l = 1; l < decay.size(); ++l) decay[l] = std::exp(-o.wall_decay * double(l - 1));
+  auto line_point = [&](const WallPoint& p, std::size_t l) { return std::size_t(long(p.c) + long(l) * p.step); };
+  // Under wall control the smoothing fades out toward the wall as the corrections fade in, so an
+  // initial grid that already meets the wall targets starts near its fixed point there (as in 2-D).
+  if (o.interior_control)
+    for (const auto& p : wall)
+      for (std::size_t l = 1; l + 1 < S.n[p.d]; ++l) {
+        const std::size_t q = line_point(p, l);
+        for (std::size_t x = 0; x < 3; ++x) S.ctl[q][x] = decay[l] * ctl_exact[q][x] + (1 - decay[l]) * S.ctl[q][x];
+      }
+  const std::vector<Vec3> ctl_base = S.ctl;
+  // The response of each first point: near a wall the rows are dominated by their neighbours along
+  // the wall's index direction, so the line responds like a chain -u_l + w_out u_{l+1} + w_in u_{l-1}
+  // = -f_l (u = 0 at both ends), f_l the push G_ee r_e / D of a unit correction of control e,
+  // decayed. The tangential controls act through G_ee, which grows by orders of magnitude off a
+  // wall: their corrections are scaled by G_ee(first point) / G_ee so that the push decays.
+  for (auto& p : wall) {
+    const std::size_t nl = S.n[p.d];
+    std::vector<double> w_in(nl), diag(nl), w_out(nl);
+    std::vector<Eigen::Matrix3d> rhs(nl, Eigen::Matrix3d::Zero());
+    p.reach.assign(nl, Vec3{0, 0, 0});
+    double g1[3] = {0, 0, 0};
+    for (std::size_t l = 1; l + 1 < nl; ++l) {
+      const std::size_t q = line_point(p, l);
+      const auto st = S.stencil(q / (S.n[1] * S.n[2]), (q / S.n[2]) % S.n[1], q % S.n[2]);
+      const auto M = S.metrics(st);
+      const auto r = S.row(st, S.ctl[q]);
+      const double D = 2 * (M.G[0][0] + M.G[1][1] + M.G[2][2]);
+      w_out[l] = p.step > 0 ? r.plus[p.d] : r.minus[p.d];
+      w_in[l] = p.step > 0 ? r.minus[p.d] : r.plus[p.d];
+      diag[l] = -1;
+      for (std::size_t e = 0; e < 3; ++e) {
+        if (l == 1) g1[e] = M.G[e][e];
+        p.reach[l][e] = decay[l] * (e == p.d ? 1.0 : std::min(1.0, g1[e] / M.G[e][e]));
+        for (int x = 0; x < 3; ++x) rhs[l](x, Eigen::Index(e)) = -M.G[e][e] * M.rd[e][std::size_t(x)] / D * p.reach[l][e];
+      }
+    }
+    for (std::size_t l = 2; l + 1 < nl; ++l) {  // Thomas, nine right-hand sides
+      const double f = w_in[l] / diag[l - 1];
+      diag[l] -= f * w_out[l - 1];
+      rhs[l] -= f * rhs[l - 1];
+    }
+    Eigen::Matrix3d u = rhs[nl - 2] / diag[nl - 2];
+    for (std::size_t l = nl - 2; l-- > 1;) u = (rhs[l] - w_out[l] * u) / diag[l];
+    p.K = u;
+    // Each control must push the first point along its own grid line (+e for a positive P_e).
+    bool leaves = true;
+    {
+      const std::size_t q = line_point(p, 1);
+      const auto M = S.metrics(S.stencil(q / (S.n[1] * S.n[2]), (q / S.n[2]) % S.n[1], q % S.n[2]));
+      for (std::size_t e = 0; e < 3; ++e)
+        leaves = leaves && Eigen::Vector3d(M.rd[e][0], M.rd[e][1], M.rd[e][2]).dot(p.K.col(Eigen::Index(e))) > 0;
+    }
+    Eigen::FullPivLU<Eigen::Matrix3d> lu(p.K);
+    if (!leaves || !lu.isInvertible())
+      throw InputError("elliptic_3d: the initial grid's line off wall point " +
+                       cell_text({p.c / (S.n[1] * S.n[2]), (p.c / S.n[2]) % S.n[1], p.c % S.n[2]}) +
+                       " does not leave the wall; start from an unfolded body-fitted grid");
+    p.K_inv = lu.inverse();
+  }
+  // The first point's edge from the wall, and its miss: target (height along the normal) - edge.
+  auto first_edge = [&](const WallPoint& p) { return sub(S.p[line_point(p, 1)], S.p[p.c]); };
+  auto miss = [&](const WallPoint& p) {
+    const Vec3 v = first_edge(p);
+    return Vec3{p.height * p.normal[0] - v[0], p.height * p.normal[1] - v[1], p.height * p.normal[2] - v[2]};
+  };
+
   std::vector<Solver::Row> rows(n);
   Eigen::MatrixXd defect(Eigen::Index(n), 3);
-  auto residual = [&] {
+  // The corrections stop moving once every first point is within `settled` of its height of its
+  // target (the targets are 0.5 degrees and 1 %) and the grid equations hold to `settled` too (a
+  // first point on target in a grid still far from its solution moves off it again): from there
+  // on the grid equations, with the controls fixed, converge at the speed of the plain solve.
+  // The grid's slow modes can still carry the first points off target after that: frozen points
+  // that drift ten times further release the corrections again (a few times at most).
+  const double settled = 1e-4, drifted = 10 * settled;
+  const int releases = 4;
+  int released = 0;
+  bool frozen = nw == 0;
+  double control_res = 0, grid_res = 0;
+  auto grid_residual = [&] {
     double worst = 0;
     for (std::size_t u = 0; u < n; ++u) {
       rows[u] = S.row(stencils[u], S.ctl[points[u]]);
@@ -327,6 +485,15 @@ Elliptic3dResult elliptic_3d(const Grid3& initial, const Elliptic3dOptions& o) {
       worst = std::max(worst, std::sqrt(dot(r, r)) / rows[u].scale);
     }
     return worst;
+  };
+  auto residual = [&] {
+    const double grid = grid_res = grid_residual();
+    control_res = 0;
+    for (const auto& p : wall) {
+      const Vec3 e = miss(p);
+      control_res = std::max(control_res, std::sqrt(dot(e, e)) / p.height);
+    }
+    return frozen ? grid : std::max(grid, control_res);
   };
   internal::BoxMultigrid mg;
   auto build = [&] {
@@ -363,15 +530,40 @@ Elliptic3dResult elliptic_3d(const Grid3& initial, const Elliptic3dOptions& o) {
   };
 
   // Anderson acceleration of the fixed-point map u -> u + A^{-1}(-r(u)), as in 2-D.
-  const Eigen::Index m3 = Eigen::Index(3 * n);
+  // The state: the unknown points, then per wall point K times its corrections (displacement
+  // units, so that the accelerated least squares weighs them like the grid).
+  const Eigen::Index m3 = Eigen::Index(3 * n + 3 * nw), wall_at = Eigen::Index(3 * n);
   Eigen::VectorXd u(m3), f(m3);
   meshloom::internal::AndersonMixer anderson(6);
   for (std::size_t k = 0; k < n; ++k)
     for (int x = 0; x < 3; ++x) u(Eigen::Index(k + std::size_t(x) * n)) = S.p[points[k]][std::size_t(x)];
+  u.segment(wall_at, Eigen::Index(3 * nw)).setZero();
   auto set_grid = [&](const Eigen::VectorXd& v) {
     for (std::size_t k = 0; k < n; ++k)
       for (int x = 0; x < 3; ++x) S.p[points[k]][std::size_t(x)] = v(Eigen::Index(k + std::size_t(x) * n));
     S.sync_copies();
+    if (nw == 0) return;
+    S.ctl = ctl_base;
+    for (std::size_t k = 0; k < nw; ++k) {
+      const auto& p = wall[k];
+      const Eigen::Vector3d c = p.K_inv * v.segment(wall_at + Eigen::Index(3 * k), 3);
+      for (std::size_t l = 1; l + 1 < S.n[p.d]; ++l) {
+        Vec3& ctl = S.ctl[line_point(p, l)];
+        for (std::size_t e = 0; e < 3; ++e) ctl[e] += c(Eigen::Index(e)) * p.reach[l][e];
+      }
+    }
+  };
+  // The control part of the fixed-point map: each first point's miss (zero once frozen), at most a
+  // quarter of its height per step: a steep initial lean (45 degrees and more) taken in one step
+  // overshoots through the chain's approximate response and the coupled loop diverges.
+  const double max_move = 0.25;
+  auto take_misses = [&] {
+    for (std::size_t k = 0; k < nw; ++k) {
+      Vec3 e = frozen ? Vec3{0, 0, 0} : miss(wall[k]);
+      const double len = std::sqrt(dot(e, e)), lim = max_move * wall[k].height;
+      if (len > lim) e = {e[0] * lim / len, e[1] * lim / len, e[2] * lim / len};
+      for (int x = 0; x < 3; ++x) f(wall_at + Eigen::Index(3 * k + std::size_t(x))) = e[std::size_t(x)];
+    }
   };
   const bool two_threads = std::thread::hardware_concurrency() > 1 && n >= 4096;
   bool rebuild = true;
@@ -422,6 +614,7 @@ Elliptic3dResult elliptic_3d(const Grid3& initial, const Elliptic3dOptions& o) {
       result.linear_iterations += counts[x];
       f.segment(Eigen::Index(std::size_t(x) * n), Eigen::Index(n)) = step[std::size_t(x)];
     }
+    take_misses();
     Eigen::VectorXd next_u = anderson.next(u, f);
     set_grid(next_u);
     std::array<std::size_t, 3> cell;
@@ -443,7 +636,7 @@ Elliptic3dResult elliptic_3d(const Grid3& initial, const Elliptic3dOptions& o) {
       }
     }
     u = next_u;
-    const double next = residual();
+    double next = residual();
     if (!std::isfinite(next)) throw MeshingError("elliptic_3d diverged at iteration " + std::to_string(it + 1));
     // Fresh coefficients (and history) when the old operator lets the residual jump or stall,
     // and every few steps anyway, since the frozen operator's lag limits the contraction.
@@ -451,7 +644,14 @@ Elliptic3dResult elliptic_3d(const Grid3& initial, const Elliptic3dOptions& o) {
       best = next;
       best_it = it;
     }
-    if (!(next < 5 * res) || it - best_it > 12 || omega < 1 || since_build >= 8) {
+    const bool freeze = !frozen && control_res < settled && grid_res < settled;
+    const bool release = frozen && nw > 0 && control_res > drifted && released < releases;
+    if (freeze || release) {
+      frozen = freeze;
+      released += release;
+      best = next = residual();  // without the control part once frozen, with it again once released
+    }
+    if (freeze || release || !(next < 5 * res) || it - best_it > 12 || omega < 1 || since_build >= 8) {
       best_it = it;
       rebuild = true;
       anderson.forget();
@@ -463,6 +663,14 @@ Elliptic3dResult elliptic_3d(const Grid3& initial, const Elliptic3dOptions& o) {
   result.iterations = it;
   result.residual = res;
   result.converged = res < o.tolerance;
+  result.wall_points = int(nw);
+  for (const auto& p : wall) {
+    const Vec3 v = first_edge(p);
+    const double h = dot(v, p.normal);
+    const Vec3 lean{v[0] - h * p.normal[0], v[1] - h * p.normal[1], v[2] - h * p.normal[2]};
+    result.wall_angle_max_deg = std::max(result.wall_angle_max_deg, std::atan2(std::sqrt(dot(lean, lean)), h) * 180 / M_PI);
+    result.first_cell_max_error = std::max(result.first_cell_max_error, std::abs(h / p.height - 1));
+  }
   result.grid = Grid3(S.n[0], S.n[1], S.n[2]);
   for (std::size_t q = 0; q < N; ++q)
     for (std::size_t x = 0; x < 3; ++x) result.grid.xyz[3 * q + x] = S.p[q][x];

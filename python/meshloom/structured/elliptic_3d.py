@@ -2,8 +2,9 @@
 
 Solves sum_ij G_ij r_{xi^i xi^j} + sum_i G_ii P_i r_{xi^i} = 0 (G_ij = J^2 g^ij, the metric
 cofactors; P_i = P, Q, R) from an initial grid, with the control functions taken from that grid
-(``control="initial"``) or zero (``"none"``, plain Winslow), periodic directions for branch cuts
-and fixed boundary points. See cpp/include/meshloom/structured/elliptic_3d.hpp.
+(``control="initial"``) or zero (``"none"``, plain Winslow), periodic directions for branch cuts,
+fixed boundary points and, on chosen wall faces, Hilgenstock-White wall control (grid lines
+normal to the wall, a requested first-cell height). See cpp/include/meshloom/structured/elliptic_3d.hpp.
 """
 from __future__ import annotations
 
@@ -19,6 +20,7 @@ from .grid import StructuredGrid
 __all__ = ["Elliptic3DResult", "elliptic_3d"]
 
 CONTROLS = ("initial", "none")
+FACES = ("imin", "imax", "jmin", "jmax", "kmin", "kmax")  # the order of meshloom::structured::BlockFace
 
 
 @dataclass
@@ -29,10 +31,24 @@ class Elliptic3DResult:
     converged: bool
     initial_residual: float = float("nan")
     linear_iterations: int = 0  # multigrid-preconditioned BiCGSTAB iterations, all solves together
+    wall_points: int = 0        # wall points under wall control, all walls together
+    wall_angle_max_deg: float = 0.0    # largest angle of a first cell's edge off the wall normal
+    first_cell_max_error: float = 0.0  # largest |first-cell height / requested - 1|
+
+
+def _faces(walls) -> list[int]:
+    names = [walls] if isinstance(walls, str) else list(walls)
+    for face in names:
+        if not isinstance(face, str) or face not in FACES:
+            raise InputError(f"walls: unknown face {face!r}; use {', '.join(FACES)}")
+    if len(set(names)) != len(names):
+        raise InputError(f"walls: a face is listed twice in {names!r}")
+    return [FACES.index(face) for face in names]
 
 
 def elliptic_3d(grid, *, periodic=(False, False, False), control: str = "initial", smoothing_passes: int = 5,
-                tolerance: float = 1e-8, max_iterations: int = 200, progress: ProgressArg = None) -> Elliptic3DResult:
+                tolerance: float = 1e-8, max_iterations: int = 200, walls=(), first_cell: float = 0.0,
+                wall_decay: float = 0.4, progress: ProgressArg = None) -> Elliptic3DResult:
     """Solve the 3-D elliptic grid equations from ``grid`` (a StructuredGrid or float64
     (ni, nj, nk, 3) array); boundary points stay where they are.
 
@@ -40,9 +56,17 @@ def elliptic_3d(grid, *, periodic=(False, False, False), control: str = "initial
         cylinder's or an annulus' branch cut); the cut is solved through, so lines cross it smoothly.
     control: "initial" takes P, Q, R from the initial grid (its point distributions kept, its kinks
         smoothed over ``smoothing_passes``); "none" solves plain Winslow (P = Q = R = 0).
+    walls: faces under wall control, a name or a collection of names from "imin", "imax", "jmin",
+        "jmax", "kmin", "kmax" (e.g. ``{"kmin"}`` for a grid built off a body surface at k = 0).
+        Grid lines leave those faces along the wall normal, their first cell ``first_cell`` high
+        (0 keeps the initial grid's heights); the corrections decay as exp(-wall_decay (l - 1)) with
+        l the index off the wall. Points on a face's edges, where two walls meet, or where the wall
+        turns by more than 60 degrees are left to the interior equations.
     Iterates until the relative residual is below ``tolerance`` or ``max_iterations`` is reached
-    (check ``converged``). Raises InputError for a folded initial grid or fewer than 3 points in a
-    direction (4 if periodic), MeshingError if the iteration cannot avoid folding a cell.
+    (check ``converged``; with walls, ``wall_angle_max_deg`` and ``first_cell_max_error`` give the
+    wall targets reached). Raises InputError for a folded initial grid, fewer than 3 points in a
+    direction (4 if periodic), unknown or repeated faces, a wall on a periodic direction, a negative
+    first_cell or wall_decay; MeshingError if the iteration cannot avoid folding a cell.
     """
     points = grid.points if isinstance(grid, StructuredGrid) else grid
     name = grid.name if isinstance(grid, StructuredGrid) else "elliptic-3d"
@@ -54,8 +78,12 @@ def elliptic_3d(grid, *, periodic=(False, False, False), control: str = "initial
     for label, value in (("max_iterations", max_iterations), ("smoothing_passes", smoothing_passes)):
         if isinstance(value, bool) or not isinstance(value, (int, np.integer)) or value < 0:
             raise InputError(f"{label} must be a non-negative integer, got {value!r}")
+    faces = _faces(walls)
     with progress_callback(progress, int(np.prod(np.shape(points)[:3]))) as callback:
         out = _s.elliptic_3d(points, [bool(f) for f in flags], control == "initial", int(smoothing_passes),
-                             float(tolerance), int(max_iterations), callback)
+                             float(tolerance), int(max_iterations), callback, faces, float(wall_decay),
+                             float(first_cell))
     return Elliptic3DResult(StructuredGrid(out["points"], name=name), int(out["iterations"]), float(out["residual"]),
-                            bool(out["converged"]), float(out["initial_residual"]), int(out["linear_iterations"]))
+                            bool(out["converged"]), float(out["initial_residual"]), int(out["linear_iterations"]),
+                            int(out["wall_points"]), float(out["wall_angle_max_deg"]),
+                            float(out["first_cell_max_error"]))

@@ -11,6 +11,17 @@
 //    its kinks are smoothed. control none: P = Q = R = 0, plain Winslow.
 //  - Periodic directions: the first and last planes of that index are the same points (a
 //    cylinder's or an annulus' branch cut); the cut is solved through, so lines cross it smoothly.
+//  - Wall control on chosen boundary faces (Hilgenstock-White type, as in 2-D): three corrections
+//    per wall point, added to the two tangential controls and the normal one, act on the first
+//    interior point off the wall and decay as exp(-decay (l - 1)) with l the index off the wall.
+//    Each outer iteration moves them by the miss of the first point (its lean off the wall normal
+//    and its height error, one 3-vector) through the inverse of its response to them (the grid
+//    line taken as a chain of its neighbours along the wall's index direction). The tangential
+//    corrections are scaled by G_ee(first point) / G_ee, as P0 is in 2-D. The corrections are
+//    frozen once every first point is within 1e-4 of its height of its target; then the grid
+//    equations converge to `tolerance`. Left out: wall points whose first point is also another
+//    wall's (edges where two walls meet), on a face's edge, or where the wall turns by more than
+//    60 degrees (no normal to hold a line to).
 //  - All other boundary points stay fixed.
 // Picard iteration with Anderson acceleration: the coefficients are frozen at the current grid and
 // the linear system (one operator for x, y and z) is solved by BiCGSTAB preconditioned with a
@@ -19,14 +30,21 @@
 // the operator and run on two threads.
 #include <array>
 #include <cstddef>
+#include <vector>
 
 #include "meshloom/progress.hpp"
 #include "meshloom/structured/grid.hpp"
 
 namespace meshloom::structured {
 
+// The six boundary faces of a block: i = 0, i = ni-1, j = 0, j = nj-1, k = 0, k = nk-1.
+enum class BlockFace { IMin, IMax, JMin, JMax, KMin, KMax };
+
 struct Elliptic3dOptions {
   std::array<bool, 3> periodic{false, false, false};  // index d: planes 0 and n_d - 1 coincide
+  std::vector<BlockFace> walls;  // faces under wall control (none by default)
+  double wall_decay = 0.4;       // decay rate per index step of the wall corrections into the field
+  double first_cell = 0;         // requested first-cell height on every wall (0 keeps the initial grid's)
   bool interior_control = true;  // false: P = Q = R = 0 (plain Winslow)
   int smoothing_passes = 5;      // smoothing of the interior control functions
   // Converged when every point satisfies its equations to `tolerance` of its local cell size: the
@@ -43,10 +61,14 @@ struct Elliptic3dResult {
   double residual = 0;        // relative residual at the end (see Elliptic3dOptions::tolerance)
   double initial_residual = 0;
   bool converged = false;
+  int wall_points = 0;              // wall points under control, all walls together
+  double wall_angle_max_deg = 0;    // largest angle of a first cell's edge off the wall normal
+  double first_cell_max_error = 0;  // largest |height / requested - 1| of the first points
 };
 
 // InputError for fewer than 3 points in a direction (4 in a periodic one), non-finite
-// coordinates, bad options, periodic planes that do not coincide, or a folded initial grid (a
+// coordinates, bad options (a wall on a periodic direction's face, a face listed twice, opposite
+// walls less than 4 points apart), periodic planes that do not coincide, or a folded initial grid (a
 // cell corner with a non-positive Jacobian relative to the grid's orientation); MeshingError if
 // the iteration cannot avoid folding a cell.
 Elliptic3dResult elliptic_3d(const Grid3& initial, const Elliptic3dOptions& options = {});
