@@ -1,0 +1,110 @@
+"""Cases for 3-D elliptic wall control (``elliptic_3d(..., walls=...)``): initial grids whose lines
+leave a wall far from its normal, and a before/after measure of the wall's first cells.
+
+- ``twisted_shell``: a patch |x|, |y| <= z of the spherical shell 1 <= r <= 3 (an equal-angle
+  cube-sphere face), radii clustered to the inner sphere, the directions sheared and twisted about
+  the patch axis by an amount that vanishes on both spheres: lines leave r = 1 ~50 degrees off
+  its normal. Wall: ``kmin``.
+- ``sheared_annulus``: the cylindrical annulus 1 <= r <= 3, 0 <= z <= 1 (i around, periodic; j out,
+  clustered to r = 1; k up), its radial lines swept around by a shear that vanishes on both
+  cylinders. Wall: ``jmin``; ``periodic=(True, False, False)``.
+- ``perturbed_bump``: a grid marched by ``hyperbolic_3d`` off a bumped plate (orthogonal at the
+  wall by construction), its lines then leaned by a shear proportional to the distance from the
+  wall (~45 degrees at the top of the bump). Wall: ``kmin``.
+
+``first_cells`` measures what wall control holds: per interior point of a wall face, the angle of
+its first cell's edge off the face's discrete normal and the first-cell height along it.
+"""
+from __future__ import annotations
+
+import numpy as np
+
+from .hyperbolic import layer_distances
+from .hyperbolic_3d import hyperbolic_3d
+from .stretching import tanh_one_sided
+
+__all__ = ["twisted_shell", "sheared_annulus", "perturbed_bump", "first_cells", "CASES"]
+
+
+def twisted_shell(n: int = 17, nk: int = 17, first_cell: float = 0.02, twist: float = 0.6,
+                  shear: float = 0.3) -> np.ndarray:
+    """(n, n, nk, 3) points of the twisted spherical-shell patch; its first radial spacing is
+    ``first_cell``."""
+    a = np.linspace(-1, 1, n)
+    s = tanh_one_sided(nk, first_cell / 2)  # r = 1 + 2 s
+    A, B, S = np.meshgrid(a, a, s, indexing="ij")
+    h = 4 * S * (1 - S)  # zero on both spheres
+    x, y = np.tan(np.pi / 4 * (A + shear * h * (1 - A * A))), np.tan(np.pi / 4 * B)
+    t = twist * h
+    x, y = x * np.cos(t) - y * np.sin(t), x * np.sin(t) + y * np.cos(t)
+    d = np.stack([x, y, np.ones_like(x)], axis=-1)
+    return (1 + 2 * S)[..., None] * d / np.linalg.norm(d, axis=-1, keepdims=True)
+
+
+def sheared_annulus(ni: int = 33, nj: int = 17, nk: int = 9, first_cell: float = 0.02,
+                    shear: float = 0.4) -> np.ndarray:
+    """(ni, nj, nk, 3) points of the sheared annulus, clockwise in i so that the block is
+    right-handed; the first and last i-planes are the same points (its periodic cut)."""
+    u, s, z = np.linspace(0, 1, ni), tanh_one_sided(nj, first_cell / 2), np.linspace(0, 1, nk)
+    U, S, Z = np.meshgrid(u, s, z, indexing="ij")
+    T = -2 * np.pi * U + shear * 4 * S * (1 - S) * (1 + 0.5 * np.sin(np.pi * Z))
+    R = 1 + 2 * S
+    p = np.stack([R * np.cos(T), R * np.sin(T), Z], axis=-1)
+    p[-1] = p[0]
+    return p
+
+
+def perturbed_bump(n: int = 21, nk: int = 21, first_cell: float = 4e-3, shear: float = 1.0) -> np.ndarray:
+    """(n, n, nk, 3) points marched 0.5 off the plate z = 0.15 exp(-|(x, y) - 0.5|^2 / 0.03) on the unit
+    square (edges held on their symmetry planes), then leaned along (1, 0.5, 0) by ``shear`` times
+    the distance from the wall, fading to zero at the outer face and at the side faces."""
+    a = np.linspace(0, 1, n)
+    X, Y = np.meshgrid(a, a, indexing="ij")
+    surface = np.stack([X, Y, 0.15 * np.exp(-((X - 0.5) ** 2 + (Y - 0.5) ** 2) / 0.03)], axis=-1)
+    edges = {"i_min": "constant-x", "i_max": "constant-x", "j_min": "constant-y", "j_max": "constant-y"}
+    p = hyperbolic_3d(surface, layer_distances(nk, first_cell, 0.5), edges=edges).points.copy()
+    distance = np.linalg.norm(p - p[:, :, :1], axis=-1)
+    lean = shear * (np.sin(np.pi * X) * np.sin(np.pi * Y))[..., None] * (1 - np.linspace(0, 1, nk)) * distance
+    p[..., 0] += lean
+    p[..., 1] += 0.5 * lean
+    return p
+
+
+_FACES = {"imin": (0, 0), "imax": (0, -1), "jmin": (1, 0), "jmax": (1, -1), "kmin": (2, 0), "kmax": (2, -1)}
+
+
+def first_cells(points, face: str = "kmin", periodic=(False, False, False)) -> dict:
+    """Angles (degrees) of the first cells' edges off the discrete normal of wall ``face`` and their
+    heights along it, at the face's interior points (all around a periodic direction): a dict of
+    ``angle_deg`` and ``height``, 2-D arrays over the face."""
+    p = np.asarray(points, float)
+    d, index = _FACES[face]
+    step = 1 if index == 0 else -2
+    wall, first = np.take(p, index, axis=d), np.take(p, step, axis=d)
+    tangents = []
+    for axis, e in enumerate(a for a in range(3) if a != d):
+        if periodic[e]:
+            core = wall[(slice(None),) * axis + (slice(0, -1),)]
+            t = np.roll(core, -1, axis=axis) - np.roll(core, 1, axis=axis)
+            t = np.concatenate([t, t[(slice(None),) * axis + (slice(0, 1),)]], axis=axis)
+        else:
+            t = np.zeros_like(wall)
+            inner = (slice(None),) * axis + (slice(1, -1),)
+            t[inner] = (np.roll(wall, -1, axis=axis) - np.roll(wall, 1, axis=axis))[inner]
+        tangents.append(t)
+    normal = np.cross(tangents[0], tangents[1])
+    edge = first - wall
+    keep = tuple(slice(0, -1) if periodic[e] else slice(1, -1) for e in range(3) if e != d)
+    normal, edge = normal[keep], edge[keep]
+    normal /= np.linalg.norm(normal, axis=-1, keepdims=True) * np.sign((normal * edge).sum(-1, keepdims=True))
+    height = (normal * edge).sum(-1)
+    angle = np.degrees(np.arccos(np.clip(height / np.linalg.norm(edge, axis=-1), -1, 1)))
+    return {"angle_deg": angle, "height": height}
+
+
+# name: (initial grid builder, wall face, periodic flags, requested first cell)
+CASES = {
+    "twisted-shell": (twisted_shell, "kmin", (False, False, False), 0.025),
+    "sheared-annulus": (sheared_annulus, "jmin", (True, False, False), 0.03),
+    "perturbed-bump": (perturbed_bump, "kmin", (False, False, False), 5e-3),
+}

@@ -1,0 +1,114 @@
+import numpy as np
+import pytest
+
+import meshloom
+from meshloom.structured import elliptic_3d, elliptic_3d_wall_examples as wx
+
+
+def corner_jacobians(p):
+    """The eight corner Jacobians of every cell; positive for an unfolded right-handed grid."""
+    out = []
+    for c in range(8):
+        b = [(c >> d) & 1 for d in range(3)]
+        sl = lambda o: p[o[0]:p.shape[0] - 1 + o[0], o[1]:p.shape[1] - 1 + o[1], o[2]:p.shape[2] - 1 + o[2]]  # noqa: E731
+        origin = sl(b)
+        edges, sign = [], 1
+        for d in range(3):
+            f = list(b)
+            f[d] = 1 - f[d]
+            edges.append(sl(f) - origin)
+            sign = -sign if b[d] else sign
+        out.append(sign * np.einsum("...i,...i", edges[0], np.cross(edges[1], edges[2])))
+    return np.stack(out, axis=-1)
+
+
+@pytest.mark.parametrize("name", sorted(wx.CASES))
+def test_wall_lines_leave_normal_at_the_requested_first_cell(name):
+    build, face, periodic, first_cell = wx.CASES[name]
+    p0 = build()
+    before = wx.first_cells(p0, face, periodic)
+    assert before["angle_deg"].max() > 30  # the initial grid leans far off the wall normal
+    assert np.abs(before["height"] / first_cell - 1).max() > 0.1  # and has another first cell
+    r = elliptic_3d(p0, periodic=periodic, walls={face}, first_cell=first_cell, max_iterations=300)
+    assert r.converged and r.residual < 1e-8
+    after = wx.first_cells(r.grid.points, face, periodic)
+    assert after["angle_deg"].max() < 0.5
+    np.testing.assert_allclose(after["height"], first_cell, rtol=1e-2)
+    assert r.wall_points == after["height"].size  # every interior face point is held
+    assert r.wall_angle_max_deg == pytest.approx(after["angle_deg"].max(), abs=1e-6)
+    assert r.first_cell_max_error == pytest.approx(np.abs(after["height"] / first_cell - 1).max(), abs=1e-9)
+    assert (corner_jacobians(r.grid.points) > 0).all()
+    p = r.grid.points
+    for axis in range(3):  # boundary points stay (a periodic cut is no boundary)
+        if not periodic[axis]:
+            for index in (0, -1):
+                np.testing.assert_array_equal(np.take(p, index, axis=axis), np.take(p0, index, axis=axis))
+
+
+def test_first_cell_zero_keeps_the_initial_heights():
+    p0 = wx.twisted_shell(13, 13)
+    h0 = wx.first_cells(p0)["height"]
+    r = elliptic_3d(p0, walls="kmin")
+    assert r.converged
+    after = wx.first_cells(r.grid.points)
+    assert after["angle_deg"].max() < 0.5
+    np.testing.assert_allclose(after["height"], h0, rtol=1e-2)
+    plain = elliptic_3d(p0)  # interior control only keeps the initial lean
+    assert wx.first_cells(plain.grid.points)["angle_deg"].max() > 20
+
+
+def test_no_walls_reproduces_the_solve_without_wall_control():
+    p0 = wx.twisted_shell(11, 11)
+    plain = elliptic_3d(p0)
+    ignored = elliptic_3d(p0, walls=(), first_cell=0.3, wall_decay=3.0)
+    assert plain.wall_points == ignored.wall_points == 0
+    assert plain.iterations == ignored.iterations
+    np.testing.assert_array_equal(plain.grid.points, ignored.grid.points)
+    held = elliptic_3d(p0, walls="kmin")
+    assert np.abs(held.grid.points - plain.grid.points).max() > 1e-3
+
+
+def test_faces_can_be_named_as_a_string_a_set_or_a_list():
+    p0 = wx.twisted_shell(9, 9)
+    grids = [elliptic_3d(p0, walls=w).grid.points for w in ("kmin", {"kmin"}, ["kmin"])]
+    np.testing.assert_array_equal(grids[0], grids[1])
+    np.testing.assert_array_equal(grids[0], grids[2])
+
+
+def test_a_stronger_decay_keeps_the_corrections_nearer_the_wall():
+    p0 = wx.twisted_shell(13, 13)
+    plain = elliptic_3d(p0).grid.points
+    far = []
+    for decay in (0.2, 1.0):
+        r = elliptic_3d(p0, walls="kmin", wall_decay=decay)
+        assert r.converged and r.wall_angle_max_deg < 0.5
+        far.append(np.linalg.norm(r.grid.points - plain, axis=-1)[:, :, 4:].max())
+    assert far[1] < 0.8 * far[0]
+
+
+def test_wall_at_the_max_face_of_a_mirrored_grid_gives_the_mirrored_grid():
+    p0 = wx.twisted_shell(11, 11)
+    a = elliptic_3d(p0, walls="kmin")
+    b = elliptic_3d(p0[::-1, :, ::-1].copy(), walls="kmax")  # still right-handed
+    assert b.wall_points == a.wall_points
+    np.testing.assert_allclose(b.grid.points[::-1, :, ::-1], a.grid.points, atol=1e-7)
+
+
+def test_bad_wall_options_raise_input_error():
+    p0 = wx.twisted_shell(9, 9)
+    with pytest.raises(meshloom.InputError, match="unknown face 'bottom'"):
+        elliptic_3d(p0, walls="bottom")
+    with pytest.raises(meshloom.InputError, match="unknown face"):
+        elliptic_3d(p0, walls=[4])
+    with pytest.raises(meshloom.InputError, match="twice"):
+        elliptic_3d(p0, walls=["kmin", "kmin"])
+    with pytest.raises(meshloom.InputError, match="first_cell"):
+        elliptic_3d(p0, walls="kmin", first_cell=-0.01)
+    with pytest.raises(meshloom.InputError, match="wall_decay"):
+        elliptic_3d(p0, walls="kmin", wall_decay=-1.0)
+    with pytest.raises(meshloom.InputError, match="wall_decay"):
+        elliptic_3d(p0, walls="kmin", wall_decay=float("nan"))
+    with pytest.raises(meshloom.InputError, match="periodic"):
+        elliptic_3d(wx.sheared_annulus(17, 9, 5), periodic=(True, False, False), walls="imax")
+    with pytest.raises(meshloom.InputError, match="at least 4"):
+        elliptic_3d(wx.twisted_shell(9, 3), walls={"kmin", "kmax"})
