@@ -14,8 +14,11 @@ leave a wall far from its normal, and a before/after measure of the wall's first
 
 ``first_cells`` measures what wall control holds: per interior point of a wall face, the angle of
 its first cell's edge off the face's discrete normal and the first-cell height along it.
+``plot_wall_cases`` draws a section of each case near its wall, before and after the solve.
 """
 from __future__ import annotations
+
+from pathlib import Path
 
 import numpy as np
 
@@ -23,7 +26,7 @@ from .hyperbolic import layer_distances
 from .hyperbolic_3d import hyperbolic_3d
 from .stretching import tanh_one_sided
 
-__all__ = ["twisted_shell", "sheared_annulus", "perturbed_bump", "first_cells", "CASES"]
+__all__ = ["twisted_shell", "sheared_annulus", "perturbed_bump", "first_cells", "plot_wall_cases", "CASES"]
 
 
 def twisted_shell(n: int = 17, nk: int = 17, first_cell: float = 0.02, twist: float = 0.6,
@@ -108,3 +111,48 @@ CASES = {
     "sheared-annulus": (sheared_annulus, "jmin", (True, False, False), 0.03),
     "perturbed-bump": (perturbed_bump, "kmin", (False, False, False), 5e-3),
 }
+
+
+# name: (section through the wall-normal lines as (grid -> (rows, cols, 3) points), projected axes)
+_SECTIONS = {
+    "twisted-shell": (lambda p: p[:, p.shape[1] // 2], (0, 2)),
+    "sheared-annulus": (lambda p: p[: (p.shape[0] - 1) // 4 + 1, :, p.shape[2] // 2], (0, 1)),
+    "perturbed-bump": (lambda p: p[:, p.shape[1] // 2], (0, 2)),
+}
+
+
+def plot_wall_cases(path: str | Path, layers: int = 8) -> Path:
+    """Write a PNG: per case of ``CASES`` a section of the first ``layers`` layers off the wall, the
+    initial grid (left) and the grid after ``elliptic_3d`` with wall control on that face at the
+    case's first cell (right), titled with the largest wall angle and first-cell error."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    from .elliptic_3d import elliptic_3d
+
+    fig, axes = plt.subplots(len(CASES), 2, figsize=(10, 4 * len(CASES)))
+    for row, (name, (build, face, periodic, first_cell)) in enumerate(CASES.items()):
+        p0 = build()
+        r = elliptic_3d(p0, periodic=periodic, walls={face}, first_cell=first_cell, max_iterations=300)
+        cut, (a, b) = _SECTIONS[name]
+        for col, (p, label) in enumerate(((p0, "initial"), (r.grid.points, "wall control"))):
+            m = first_cells(p, face, periodic)
+            sec = cut(p)[:, :layers + 1]
+            ax = axes[row, col]
+            for line in sec:
+                ax.plot(line[:, a], line[:, b], color="tab:blue", lw=0.7)
+            for line in sec.transpose(1, 0, 2):
+                ax.plot(line[:, a], line[:, b], color="tab:gray", lw=0.7)
+            error = np.abs(m["height"] / first_cell - 1).max()
+            ax.set_title(f"{name}, {label}: wall angle <= {m['angle_deg'].max():.2f} deg, "
+                         f"first cell off by <= {100 * error:.1f} %", fontsize=8)
+            ax.set_aspect("equal")
+            ax.set_xlabel("xyz"[a])
+            ax.set_ylabel("xyz"[b])
+    fig.tight_layout()
+    path = Path(path)
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+    return path

@@ -112,3 +112,23 @@ def test_bad_wall_options_raise_input_error():
         elliptic_3d(wx.sheared_annulus(17, 9, 5), periodic=(True, False, False), walls="imax")
     with pytest.raises(meshloom.InputError, match="at least 4"):
         elliptic_3d(wx.twisted_shell(9, 3), walls={"kmin", "kmax"})
+
+
+def test_plot_wall_cases_writes_a_picture(tmp_path):
+    path = wx.plot_wall_cases(tmp_path / "wall.png", layers=4)
+    assert path.exists() and path.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+    assert path.stat().st_size > 20_000  # three rows of grid lines, not an empty canvas
+
+
+def test_first_cells_measures_a_known_lean():
+    # A box leaned by 30 degrees along x off its k = 0 face, first cell 0.1 high.
+    u = np.linspace(0, 1, 5)
+    U, V, W = np.meshgrid(u, u, 0.1 * np.arange(4), indexing="ij")
+    p = np.stack([U + np.tan(np.radians(30)) * W, V, W], axis=-1)
+    m = wx.first_cells(p, "kmin")
+    assert m["angle_deg"].shape == (3, 3)
+    np.testing.assert_allclose(m["angle_deg"], 30)
+    np.testing.assert_allclose(m["height"], 0.1)
+    top = wx.first_cells(p, "kmax")
+    np.testing.assert_allclose(top["angle_deg"], 30)
+    np.testing.assert_allclose(top["height"], 0.1)
