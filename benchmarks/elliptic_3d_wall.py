@@ -2,8 +2,7 @@
 cases of ``meshloom.structured.elliptic_3d_wall_examples`` (a twisted spherical-shell patch, a
 sheared cylindrical annulus with a periodic cut, a grid marched by ``hyperbolic_3d`` off a bumped
 plate and then leaned), each asked for a first cell 25-50 % away from the initial grid's, and the
-shell at 25^3 and 33^3 points (first cell scaled with the spacing, asked 10 % higher: at 33^3 a
-25 % higher one folds a first-layer cell, see the reply/README). Per case: the largest angle of a wall
+shell at 25^3 and 33^3 points (first cell scaled with the spacing, asked 25 % higher). Per case: the largest angle of a wall
 point's first-cell edge off the wall's discrete normal and the largest first-cell height error,
 before and after (measured by ``first_cells``, independently of the solver's own figures), outer
 / BiCGSTAB iterations to a relative residual of 1e-8, folded cells (cells with a corner Jacobian
@@ -63,7 +62,7 @@ def run() -> list[str]:
     for n in (25, 33):  # the shell with its first cell scaled with the spacing
         first = 0.02 * 16 / (n - 1)
         lines.append(_row(f"twisted-shell {n}^3", twisted_shell(n, n, first_cell=first), "kmin",
-                          (False, False, False), 1.1 * first))
+                          (False, False, False), 1.25 * first))
     return lines
 
 

@@ -553,13 +553,17 @@ Elliptic3dResult elliptic_3d(const Grid3& initial, const Elliptic3dOptions& o) {
       }
     }
   };
-  // The control part of the fixed-point map: each first point's miss (zero once frozen), at most a
-  // quarter of its height per step: a steep initial lean (45 degrees and more) taken in one step
-  // overshoots through the chain's approximate response and the coupled loop diverges.
-  const double max_move = 0.25;
+  // The control part of the fixed-point map: a fraction `gain` of each first point's miss (zero
+  // once frozen), at most a quarter of its height per step. The chain's response is that of a
+  // converged line while the Picard iterate lags behind it, so full steps overshoot: gain 1
+  // diverges on a 33^3 shell asked for a 25 % higher first cell, 0.3-0.5 converge fastest on all
+  // the cases tried (shell, annulus, bump; elliptic_3d_wall_examples.py). The cap keeps a steep
+  // initial lean (45 degrees and more) from being taken in one step.
+  const double gain = 0.4, max_move = 0.25;
   auto take_misses = [&] {
     for (std::size_t k = 0; k < nw; ++k) {
       Vec3 e = frozen ? Vec3{0, 0, 0} : miss(wall[k]);
+      e = {gain * e[0], gain * e[1], gain * e[2]};
       const double len = std::sqrt(dot(e, e)), lim = max_move * wall[k].height;
       if (len > lim) e = {e[0] * lim / len, e[1] * lim / len, e[2] * lim / len};
       for (int x = 0; x < 3; ++x) f(wall_at + Eigen::Index(3 * k + std::size_t(x))) = e[std::size_t(x)];

@@ -132,3 +132,17 @@ def test_first_cells_measures_a_known_lean():
     top = wx.first_cells(p, "kmax")
     np.testing.assert_allclose(top["angle_deg"], 30)
     np.testing.assert_allclose(top["height"], 0.1)
+
+
+def test_two_walls_meeting_at_an_edge_leave_the_edge_line_out():
+    p0 = wx.twisted_shell(twist=0.2, shear=0.1)
+    n = p0.shape[0]
+    r = elliptic_3d(p0, walls=["kmin", "imin"], max_iterations=300)
+    assert r.converged
+    # Each face's interior points, less the line next to the edge both first points share.
+    assert r.wall_points == 2 * (n - 2) ** 2 - 2 * (n - 2)
+    assert (corner_jacobians(r.grid.points) > 0).all()
+    kmin = wx.first_cells(r.grid.points, "kmin")["angle_deg"]
+    imin = wx.first_cells(r.grid.points, "imin")["angle_deg"]
+    assert kmin[1:].max() < 0.5 and imin[:, 1:].max() < 0.5  # away from the shared edge line
+    assert r.wall_angle_max_deg < 0.5

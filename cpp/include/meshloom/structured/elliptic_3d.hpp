@@ -14,9 +14,9 @@
 //  - Wall control on chosen boundary faces (Hilgenstock-White type, as in 2-D): three corrections
 //    per wall point, added to the two tangential controls and the normal one, act on the first
 //    interior point off the wall and decay as exp(-decay (l - 1)) with l the index off the wall.
-//    Each outer iteration moves them by the miss of the first point (its lean off the wall normal
-//    and its height error, one 3-vector) through the inverse of its response to them (the grid
-//    line taken as a chain of its neighbours along the wall's index direction). The tangential
+//    Each outer iteration moves them by 0.4 of the miss of the first point (its lean off the wall
+//    normal and its height error, one 3-vector) through the inverse of its response to them (the
+//    grid line taken as a chain of its neighbours along the wall's index direction). The tangential
 //    corrections are scaled by G_ee(first point) / G_ee, as P0 is in 2-D. The corrections are
 //    frozen once every first point is within 1e-4 of its height of its target; then the grid
 //    equations converge to `tolerance`. Left out: wall points whose first point is also another
