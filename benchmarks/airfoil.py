@@ -37,27 +37,35 @@ def run() -> list[str]:
     # Scaling: time against the number of points when ni and nj both double (4x the points each
     # step), with the quality figures of each size.
     sizes = [(176, 50), (350, 100), (700, 200), (1400, 400)]
-    times, reports = [], []
+    times, reports, farfield = [], [], []
     for ni, nj in sizes:
         t, grid = best_of(lambda: airfoil_grid(foil, "C", ni=ni, nj=nj, first_cell=1.04e-5, farfield=15.0), repeats=3)
         times.append(t)
         reports.append(grid.report())
+        farfield.append(outer_spacing_ratio(grid.grid.points))
     n = np.array([a * b for a, b in sizes], float)
     slope = np.polyfit(np.log(n), np.log(times), 1)[0]
-    lines += ["", "| ni x nj | points | seconds | folded cells | max skew [deg] | max normal growth |",
-              "|---|---:|---:|---:|---:|---:|"]
+    lines += ["", "| ni x nj | points | seconds | folded cells | max skew [deg] | max normal growth | far-field / wall "
+              "spacing along the layer, min (lines bunching in the outer layers: small) |",
+              "|---|---:|---:|---:|---:|---:|---:|"]
     lines += [f"| {a} x {b} | {a * b:,} | {t:.4f} | {r['folded_cells']} | {r['max_skew_deg']:.2f} | "
-              f"{r['max_normal_growth']:.4f} |" for (a, b), t, r in zip(sizes, times, reports)]
+              f"{r['max_normal_growth']:.4f} | {f:.3f} |" for (a, b), t, r, f in zip(sizes, times, reports, farfield)]
     lines += ["", f"Log-log slope of time against points: {slope:.2f} (1.0 = linear; N log N would show ~1.1 here)."]
     lines += [""] + elliptic_rows(foil)
     return lines
+
+
+def outer_spacing_ratio(points: np.ndarray) -> float:
+    """Smallest ratio over the grid lines of the spacing along the outer layer to that along the wall."""
+    spacing = np.linalg.norm(np.diff(points[:, [0, -1]], axis=0), axis=-1)
+    return float((spacing[:, 1] / spacing[:, 0]).min())
 
 
 def elliptic_rows(foil) -> list[str]:
     """The elliptic solver on the same case (started from the hyperbolic grid), and its cost growth."""
     rows = ["| elliptic, NACA 0012 C-grid | solver | seconds (goal <= 2 at 350 x 100) | converged to 1e-8 | folded "
             "| max skew [deg] | wall orthogonality [deg] | first cell [chords] |", "|---|---|---:|---|---:|---:|---:|---:|"]
-    sizes = [(176, 50), (350, 100), (700, 200)]
+    sizes = [(176, 50), (350, 100), (700, 200)]  # 1400 x 400 and the LU beside it: benchmarks/elliptic.py
     times = []
     for ni, nj in sizes:
         start = time.perf_counter()

@@ -55,7 +55,7 @@ def run() -> list[str]:
 
     # Cost growth on the airfoil C-grid when ni and nj double, multigrid (the default) beside the
     # sparse LU (nested-dissection order), each size timed once around elliptic() alone.
-    sizes = [(176, 50), (350, 100), (700, 200)]
+    sizes = [(176, 50), (350, 100), (700, 200), (1400, 400)]
     mg_times, lu_times = [], []
     lines += ["", "| NACA 0012 C-grid, ni x nj | points | multigrid [s] | outer iterations | BiCGSTAB iterations per "
               "solve | multigrid kept | direct LU [s] | outer iterations | LU factorizations |",
@@ -71,8 +71,8 @@ def run() -> list[str]:
                      f"{rd.factorizations} |")
     n = np.log(np.array([a * b for a, b in sizes], float))
     lines += ["", f"Log-log slope of time against points: multigrid {np.polyfit(n, np.log(mg_times), 1)[0]:.2f}, "
-              f"direct LU {np.polyfit(n, np.log(lu_times), 1)[0]:.2f} (1.0 = linear; N log N shows ~1.1 over these "
-              "sizes)."]
+              f"direct LU {np.polyfit(n, np.log(lu_times), 1)[0]:.2f}; N log N shows "
+              f"{np.polyfit(n, n + np.log(n), 1)[0]:.2f} over these sizes (1.0 = linear)."]
 
     lines += ["", "| plain Winslow annulus (radii 1, 4), ni x nj | direct [s] | multigrid [s] | BiCGSTAB iterations per "
               "solve | multigrid kept |", "|---|---:|---:|---:|---|"]

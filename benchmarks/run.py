@@ -133,8 +133,10 @@ def main() -> int:
     # One section per module: each exposes run() -> Markdown table lines and documents its method.
     sections = [("airfoil", "Airfoil grids"), ("elliptic", "Elliptic 2-D: control functions and solver scaling"),
                 ("topologies", "Airfoil and cascade topologies"), ("ogrid_te", "O-grid around a sharp trailing edge"),
-                ("cascade_blunt", "Cascades with blunt trailing edges"), ("hyperbolic_3d", "Hyperbolic 3-D extrusion"),
-                ("elliptic_3d", "Elliptic 3-D grids"), ("isosurface", "Iso-surfaces"),
+                ("cascade_blunt", "Cascades with blunt trailing edges"),
+                ("cascade_shift", "Cascade passages: index-shifted periodic matching"),
+                ("hyperbolic_3d", "Hyperbolic 3-D extrusion"), ("elliptic_3d", "Elliptic 3-D grids"),
+                ("elliptic_3d_wall", "Elliptic 3-D wall control"), ("isosurface", "Iso-surfaces"),
                 ("image", "Segmentation and boundary points"), ("loops", "Loop removal"),
                 ("fuzzy_pictures", "Fuzzy connectedness and pictures")]
     for module_name, title in sections:

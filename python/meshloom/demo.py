@@ -81,16 +81,19 @@ def _cfd_cases(folder: Path) -> list[tuple]:
         plot_grids(blocks, folder / f"{name}-wall.png", zoom=zoom, title=f"{name}: near the wall")
         rows.append((name, sum(b.num_points for b in blocks), report["folded_cells"], report["max_skew_deg"],
                      time.perf_counter() - start, what))
-    for topology, blunt, what in (("H", False, "H-type passage grid, periodic boundaries matched point for point"),
-                                  ("O", False, "O block around the blade inside an H passage block"),
-                                  ("C", False, "C block around the blade and its wake inside an H passage block"),
-                                  ("C", True, "blunt blade: C block, base block behind the trailing edge, H block"),
-                                  ("O", True, "blunt blade: O block closing around the base inside an H block")):
+    for topology, blunt, shift, what in (
+            ("H", False, "auto", "H-type passage grid, periodic lines matched point for point with index offsets"),
+            ("H", False, "none", "H-type passage grid, axial matching (point i with point i): skewed extensions"),
+            ("O", False, "auto", "O block around the blade inside an H passage block"),
+            ("C", False, "auto", "C block around the blade and its wake inside an H passage block"),
+            ("C", True, "auto", "blunt blade: C block, base block behind the trailing edge, H block"),
+            ("O", True, "auto", "blunt blade: O block closing around the base inside an H block")):
         start = time.perf_counter()
-        name = "cascade-6412" + ("-blunt" if blunt else "") + ("" if topology == "H" else f"-{topology}")
+        name = ("cascade-6412" + ("-blunt" if blunt else "") + ("" if topology == "H" else f"-{topology}")
+                + ("-axial" if shift == "none" else ""))
         blade = naca("6412", n=1001, sharp_te=False) if blunt else "6412"
         cascade = cascade_grid(blade, 0.8, inlet_angle=45.0, outlet_angle=15.0, topology=topology, ni=161, nj=49,
-                               first_cell=1e-3)
+                               first_cell=1e-3, periodic_shift=shift)
         blocks = cascade.multiblock.blocks
         io.write_plot3d(folder / f"{name}.x", blocks, ascii=False)
         io.write_cgns(folder / f"{name}.cgns", cascade.multiblock)
@@ -101,6 +104,13 @@ def _cfd_cases(folder: Path) -> list[tuple]:
                          "outlet 15 deg (3 passages)")
         rows.append((name, sum(b.num_points for b in blocks), creport["folded_cells"], creport["max_skew_deg"],
                      time.perf_counter() - start, what))
+    # 3-D elliptic wall control: sections of its three cases before and after.
+    from .structured import elliptic_3d_wall_examples
+
+    start = time.perf_counter()
+    elliptic_3d_wall_examples.plot_wall_cases(folder / "elliptic-3d-wall.png")
+    print(f"  elliptic-3d-wall.png: wall control on a twisted shell, a sheared annulus and a leaned bump "
+          f"({time.perf_counter() - start:.1f} s)")
     # Lecture 3.3: successive layers, the lecture's own cases.
     for name, build, what in [
         ("layers-ellipse", lambda: layer_examples.ellipse(0.25, 5), "ellipse 2 x 0.2, Delta 0.1, N 10, s -5, eps 0.25, damped"),

@@ -87,8 +87,8 @@ def test_demo_writes_every_case(tmp_path):
     grids = ("two-ellipses", "triangle", "annulus", "pseudo-rectangular", "curved-box", "sphere-band", "wing",
              "elliptic-cube", "elliptic-cylinder", "elliptic-sphere", "elliptic-annulus-2d", "elliptic-annulus-3d",
              "channel", "naca0012-C", "naca0012-C-elliptic", "naca0012-C-layers", "naca4415-O", "naca0012-blunt-C",
-             "naca0012-O", "naca2412-H", "cascade-6412", "cascade-6412-O", "cascade-6412-C", "cascade-6412-blunt-C",
-             "cascade-6412-blunt-O", "layers-ellipse", "layers-corner",
+             "naca0012-O", "naca2412-H", "cascade-6412", "cascade-6412-axial", "cascade-6412-O", "cascade-6412-C",
+             "cascade-6412-blunt-C", "cascade-6412-blunt-O", "layers-ellipse", "layers-corner",
              "layers-naca0012")
     for case in grids:
         assert f"| {case} |" in summary
@@ -114,6 +114,11 @@ def test_demo_writes_every_case(tmp_path):
     assert report["wall_orthogonality_max_deviation_deg"] < 0.5 and report["max_skew_deg"] < 8
     assert io.read_cgns(tmp_path / "naca0012-C.cgns").connections[0].name == "wake-cut"
     assert len(io.read_cgns(tmp_path / "cascade-6412.cgns").connections) == 2  # the periodic pairs
+    shifted, axial = (json.loads((tmp_path / f"{case}-report.json").read_text())
+                      for case in ("cascade-6412", "cascade-6412-axial"))
+    assert shifted["periodic_shift"] != [0, 0] and axial["periodic_shift"] == [0, 0]
+    assert shifted["max_skew_deg_outflow"] < axial["max_skew_deg_outflow"]
+    assert (tmp_path / "elliptic-3d-wall.png").read_bytes()[:8] == PNG
 
 
 def test_airfoil_command_writes_grid_report_and_pictures(tmp_path, capsys):

@@ -75,6 +75,10 @@ def test_naca0012_c_grid_with_many_layers_does_not_fold_at_the_trailing_edge(ni,
     body = naca("0012").points
     far = np.min(np.linalg.norm(g[:, -1, None, :] - body[None, ::2, :], axis=-1), axis=1)
     assert far.min() > 0.98 * 15.0
+    # Nor do the lines from the rear surface bunch in the outer layers: no grid line's spacing along
+    # the outer layer falls far below its spacing along the wall (it was 3e-5 of it at 1400 x 400).
+    along = np.linalg.norm(np.diff(g[:, [0, -1]], axis=0), axis=-1)
+    assert (along[:, 1] / along[:, 0]).min() > 0.3
 
 
 def test_wake_cut_is_continuous(c_grid_0012):
