@@ -31,6 +31,25 @@ def hex_center_jacobians(points: np.ndarray) -> np.ndarray:
     return np.einsum("...i,...i->...", np.cross(dx, dy), dz)
 
 
+def hex_corner_jacobians(points: np.ndarray) -> np.ndarray:
+    """det[E_i, E_j, E_k] at the 8 corners of every hexahedron, the edges along increasing index,
+    shape (ni-1, nj-1, nk-1, 8); all positive for an unfolded right-handed grid."""
+    p = np.asarray(points)
+    at = lambda x, y, z: p[x:p.shape[0] - 1 + x, y:p.shape[1] - 1 + y, z:p.shape[2] - 1 + z]  # noqa: E731
+    out = []
+    for a in (0, 1):
+        for b in (0, 1):
+            for c in (0, 1):
+                ei, ej, ek = at(1, b, c) - at(0, b, c), at(a, 1, c) - at(a, 0, c), at(a, b, 1) - at(a, b, 0)
+                out.append(np.einsum("...i,...i->...", np.cross(ei, ej), ek))
+    return np.stack(out, axis=-1)
+
+
+@pytest.fixture(scope="session")  # a pure function: hypothesis tests may share it across examples
+def corner_jacobians():
+    return hex_corner_jacobians
+
+
 @pytest.fixture
 def cell_areas():
     return signed_cell_areas

@@ -6,24 +6,6 @@ from meshloom.structured import StructuredGrid, elliptic_3d, elliptic_examples
 from meshloom.structured.examples import ALL
 
 
-def corner_jacobians(p):
-    """The eight corner Jacobians of every cell, (ni-1, nj-1, nk-1, 8); positive for an unfolded
-    right-handed grid."""
-    out = []
-    for c in range(8):
-        b = [(c >> d) & 1 for d in range(3)]
-        sl = lambda o: p[o[0]:p.shape[0] - 1 + o[0], o[1]:p.shape[1] - 1 + o[1], o[2]:p.shape[2] - 1 + o[2]]  # noqa: E731
-        origin = sl(b)
-        edges, sign = [], 1
-        for d in range(3):
-            f = list(b)
-            f[d] = 1 - f[d]
-            edges.append(sl(f) - origin)
-            sign = -sign if b[d] else sign
-        out.append(sign * np.einsum("...i,...i", edges[0], np.cross(edges[1], edges[2])))
-    return np.stack(out, axis=-1)
-
-
 def box(n=(11, 9, 8), wobble=0.0):
     u, v, w = (np.linspace(0, 1, k) for k in n)
     U, V, W = np.meshgrid(u, v, w, indexing="ij")
@@ -31,14 +13,14 @@ def box(n=(11, 9, 8), wobble=0.0):
     return np.stack([2 * (U + bump * np.sin(3 * V)), V + bump * np.cos(2 * W), 1.5 * (W + bump * np.sin(2 * U))], axis=-1)
 
 
-def test_plain_winslow_makes_a_box_with_uniform_boundary_points_uniform():
+def test_plain_winslow_makes_a_box_with_uniform_boundary_points_uniform(corner_jacobians):
     r = elliptic_3d(box(wobble=0.08), control="none")
     assert r.converged and r.residual < 1e-8 < r.initial_residual
     assert (corner_jacobians(r.grid.points) > 0).all()
     np.testing.assert_allclose(r.grid.points, box(), atol=1e-7)
 
 
-def test_periodic_annulus_gets_radial_lines_with_the_log_distribution():
+def test_periodic_annulus_gets_radial_lines_with_the_log_distribution(corner_jacobians):
     g = elliptic_examples.elliptic_annulus_3d(smooth=False)
     p0 = g.points.copy()
     r = elliptic_3d(g, periodic=(True, False, False), control="none")
@@ -75,7 +57,7 @@ def test_initial_control_reproduces_a_smooth_stretched_grid():
 
 @pytest.mark.parametrize("name, fixed_axes", [("elliptic-cube", (0, 1, 2)), ("elliptic-cylinder", (0, 1, 2)),
                                               ("elliptic-sphere", (0, 1, 2)), ("elliptic-annulus-3d", (1, 2))])
-def test_3d_exercise_domains_are_unfolded_and_keep_their_boundary(name, fixed_axes):
+def test_3d_exercise_domains_are_unfolded_and_keep_their_boundary(name, fixed_axes, corner_jacobians):
     build = elliptic_examples.ALL[name]
     assert ALL[name] is build
     initial = build(smooth=False).points
@@ -162,7 +144,7 @@ def test_accepts_a_structured_grid_and_keeps_its_name():
     assert r.grid.name == "b" and r.iterations > 0 and r.linear_iterations >= r.iterations
 
 
-def test_two_periodic_directions_torus_shell():
+def test_two_periodic_directions_torus_shell(corner_jacobians):
     # A toroidal shell: theta (i) and phi (k) both periodic, r (j) from 0.3 to 0.6; the interior
     # starts wobbled in theta and comes back to a smooth grid with exact seams.
     theta = np.linspace(0, 2 * np.pi, 33)

@@ -5,25 +5,8 @@ import meshloom
 from meshloom.structured import elliptic_3d, elliptic_3d_wall_examples as wx
 
 
-def corner_jacobians(p):
-    """The eight corner Jacobians of every cell; positive for an unfolded right-handed grid."""
-    out = []
-    for c in range(8):
-        b = [(c >> d) & 1 for d in range(3)]
-        sl = lambda o: p[o[0]:p.shape[0] - 1 + o[0], o[1]:p.shape[1] - 1 + o[1], o[2]:p.shape[2] - 1 + o[2]]  # noqa: E731
-        origin = sl(b)
-        edges, sign = [], 1
-        for d in range(3):
-            f = list(b)
-            f[d] = 1 - f[d]
-            edges.append(sl(f) - origin)
-            sign = -sign if b[d] else sign
-        out.append(sign * np.einsum("...i,...i", edges[0], np.cross(edges[1], edges[2])))
-    return np.stack(out, axis=-1)
-
-
 @pytest.mark.parametrize("name", sorted(wx.CASES))
-def test_wall_lines_leave_normal_at_the_requested_first_cell(name):
+def test_wall_lines_leave_normal_at_the_requested_first_cell(name, corner_jacobians):
     build, face, periodic, first_cell = wx.CASES[name]
     p0 = build()
     before = wx.first_cells(p0, face, periodic)
@@ -134,7 +117,7 @@ def test_first_cells_measures_a_known_lean():
     np.testing.assert_allclose(top["height"], 0.1)
 
 
-def test_two_walls_meeting_at_an_edge_leave_the_edge_line_out():
+def test_two_walls_meeting_at_an_edge_leave_the_edge_line_out(corner_jacobians):
     p0 = wx.twisted_shell(twist=0.2, shear=0.1)
     n = p0.shape[0]
     r = elliptic_3d(p0, walls=["kmin", "imin"], max_iterations=300)

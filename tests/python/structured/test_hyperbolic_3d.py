@@ -8,22 +8,6 @@ from meshloom.structured import StructuredGrid, hyperbolic_3d, layer_distances
 from meshloom.structured import hyperbolic_examples as hx
 
 
-def corner_jacobians(p):
-    """det[E_i, E_j, E_k] at the 8 corners of every hexahedron (edges along increasing index),
-    shape (8, ni-1, nj-1, nk-1)."""
-    out = []
-    for a in (0, 1):
-        for b in (0, 1):
-            for c in (0, 1):
-                def at(x, y, z):
-                    return p[x:p.shape[0] - 1 + x, y:p.shape[1] - 1 + y, z:p.shape[2] - 1 + z]
-                ei = at(1, b, c) - at(0, b, c)
-                ej = at(a, 1, c) - at(a, 0, c)
-                ek = at(a, b, 1) - at(a, b, 0)
-                out.append(np.einsum("...i,...i->...", np.cross(ei, ej), ek))
-    return np.array(out)
-
-
 def wall_angle_deg(p):
     """Angle between the first grid-line step and the surface normal from centred differences
     (interior surface points only)."""
@@ -34,7 +18,7 @@ def wall_angle_deg(p):
     return np.degrees(np.arccos(np.clip(cos, -1, 1)))
 
 
-def test_sphere_band_stays_spherical_with_growing_shell_volumes(hex_jacobians):
+def test_sphere_band_stays_spherical_with_growing_shell_volumes(hex_jacobians, corner_jacobians):
     d = layer_distances(33, 1e-3, 1.0)
     g = hyperbolic_3d(hx.sphere_band_surface(64, 25), d, periodic=(True, False))
     p = g.points
@@ -57,7 +41,7 @@ def test_sphere_band_stays_spherical_with_growing_shell_volumes(hex_jacobians):
     assert np.degrees(np.arccos(np.clip(radial.min(), -1, 1))) < 1.0
 
 
-def test_cube_sphere_face_with_free_edges():
+def test_cube_sphere_face_with_free_edges(corner_jacobians):
     d = layer_distances(25, 1e-3, 0.5)
     g = hx.cube_sphere_face(21, 25, 1e-3, 0.5)
     p = g.points
@@ -68,7 +52,7 @@ def test_cube_sphere_face_with_free_edges():
     assert wall_angle_deg(p).max() < 0.01
 
 
-def test_wing_root_stays_on_the_symmetry_plane():
+def test_wing_root_stays_on_the_symmetry_plane(corner_jacobians):
     g = hx.wing(n=81, nj=11, nk=25, first_cell=1e-4, distance=0.5)
     p = g.points
     assert p.shape == (len(hx.wing_surface(81, 11)) + 1, 11, 25, 3)
@@ -82,7 +66,7 @@ def test_wing_root_stays_on_the_symmetry_plane():
 
 @settings(max_examples=12)
 @given(a=st.floats(-0.08, 0.08), b=st.floats(-0.08, 0.08), k=st.integers(1, 3))
-def test_bumpy_plate_between_symmetry_planes(a, b, k):
+def test_bumpy_plate_between_symmetry_planes(a, b, k, corner_jacobians):
     x, y = np.meshgrid(np.linspace(0, 1, 17), np.linspace(0, 1, 13), indexing="ij")
     # Bumps with zero slope across the edges, so that the surface meets the planes at right angles.
     z = a * np.cos(k * np.pi * x) + b * np.cos(np.pi * x) * np.cos(2 * np.pi * y)
@@ -102,7 +86,7 @@ def torus(n_u=64, n_v=32, R=3.0, r=1.0):
     return np.stack([(R + r * np.cos(v)) * np.cos(u), (R + r * np.cos(v)) * np.sin(u), r * np.sin(v)], axis=-1)
 
 
-def test_torus_periodic_in_both_directions():
+def test_torus_periodic_in_both_directions(corner_jacobians):
     d = layer_distances(30, 1e-3, 0.5)
     p = hyperbolic_3d(torus(), d, periodic=(True, True)).points
     assert p.shape == (65, 33, 30, 3)
@@ -115,7 +99,7 @@ def test_torus_periodic_in_both_directions():
     assert np.all(np.ptp(tube, axis=(0, 1))[1:] < 0.03 * d)
 
 
-def test_smoothing_keeps_a_concave_valley_from_folding():
+def test_smoothing_keeps_a_concave_valley_from_folding(corner_jacobians):
     x, y = np.meshgrid(np.linspace(-1, 1, 41), np.linspace(0, 1, 11), indexing="ij")
     valley = np.stack([x, y, 0.5 * np.abs(x)], axis=-1)  # a 53-degree concave crease along y
     d = layer_distances(60, 1e-3, 1.5)
@@ -185,7 +169,7 @@ def test_bad_input():
         hyperbolic_3d(s, d, periodic=True)
 
 
-def test_examples_registry_and_cli(tmp_path):
+def test_examples_registry_and_cli(tmp_path, corner_jacobians):
     from meshloom import io
     from meshloom.cli import main
     from meshloom.structured.examples import ALL
