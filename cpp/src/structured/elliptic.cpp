@@ -503,6 +503,35 @@ EllipticResult elliptic_2d(const Grid2& initial, const EllipticOptions& o) {
   // Rows and defects of the grid equations, and the control part of the fixed-point map, at the
   // current state: returns the relative residual of both.
   const double gain = 1.0;  // of the wall corrections
+  // A step of the wall corrections (accelerated, plain or damped) that reverses a point's last
+  // step may move its first line by at most `max_move` of its height, or by its initial error
+  // where that is larger. The chain gains are exact for small moves (1 % off on NACA 0006), but
+  // the response steepens with the move (after the grid settles, a Q0 meant to lift the line by
+  // 0.3 of its height lifts it 1.16 times as far, by one height 1.67 times): around a thin
+  // section's nose (NACA 0006 O-grid, 1e-5 first cell) full steps overshot, alternated in sign,
+  // grew to P0 ~ 80 (P there 0.17) and folded the leading-edge cell at iteration 41. Steps in the
+  // same direction are not limited: a limit on them lagged the control behind the grid on coarse
+  // grids with large first cells (NACA 0012 O 176 x 50 at 1e-3 folded). The limit acts on the
+  // step, not on the map, so that the accelerated least squares still sees the map.
+  const double max_move = 0.5;
+  std::vector<double> lean_limit(nw), height_limit(nw);
+  for (std::size_t k = 0; k < nw; ++k) {
+    double lean, height;
+    first_line(wall[k], lean, height);
+    lean_limit[k] = std::max(max_move * wall[k].height, std::abs(lean));
+    height_limit[k] = std::max(max_move * wall[k].height, std::abs(wall[k].height - height));
+  }
+  Eigen::VectorXd last_step = Eigen::VectorXd::Zero(Eigen::Index(2 * nw));
+  auto limited = [&](Eigen::VectorXd next) {  // the step from u to next, wall part limited
+    for (std::size_t k = 0; k < 2 * nw; ++k) {
+      const Eigen::Index a = wall_at + Eigen::Index(k);
+      const double limit = k < nw ? lean_limit[k] : height_limit[k - nw];
+      double step = next(a) - u(a);
+      if (step * last_step(Eigen::Index(k)) < 0) step = std::clamp(step, -limit, limit);
+      next(a) = u(a) + step;
+    }
+    return next;
+  };
   // The wall corrections stop moving once the first line is within `settled` of its targets (the
   // issue's limits are 0.5 degrees and 1 %): from there on the grid equations, with P and Q fixed,
   // converge at the speed of the plain solve instead of that of the coupled control loop.
@@ -680,7 +709,7 @@ EllipticResult elliptic_2d(const Grid2& initial, const EllipticOptions& o) {
     Eigen::MatrixXd step;
     linear_solve(step);
     take_correction(step);
-    Eigen::VectorXd next_u = anderson.next(u, f);
+    Eigen::VectorXd next_u = limited(anderson.next(u, f));
     set_state(next_u);
     std::size_t fi, fj;
     double omega = 1;
@@ -699,7 +728,7 @@ EllipticResult elliptic_2d(const Grid2& initial, const EllipticOptions& o) {
           take_correction(exact);
           omega = 1;
         }
-        next_u = u + omega * f;
+        next_u = limited(u + omega * f);
         set_state(next_u);
         if (!S.folded(sign, fi, fj)) break;
         if (tries == halvings_before_lu + halvings) {
@@ -711,6 +740,7 @@ EllipticResult elliptic_2d(const Grid2& initial, const EllipticOptions& o) {
         omega *= 0.5;
       }
     }
+    last_step = next_u.segment(wall_at, Eigen::Index(2 * nw)) - u.segment(wall_at, Eigen::Index(2 * nw));
     u = next_u;
     double next = evaluate();
     if (!std::isfinite(next)) throw MeshingError("elliptic_2d diverged at iteration " + std::to_string(it + 1));

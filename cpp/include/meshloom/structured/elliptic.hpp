@@ -21,10 +21,14 @@
 //    P0(i), Q0(i) act on the first interior line and decay as exp(-decay (j - 1)) into the field;
 //    each outer iteration moves them by the lean of the first line off the wall normal and by its
 //    height error, divided by the first line's response to P0 and Q0 (the grid line taken as a
-//    chain of its eta neighbours). P0 is scaled by alpha(first line) / alpha so that its push,
-//    not its value, decays (alpha grows by orders of magnitude off a wall). The corrections are
-//    part of the accelerated fixed-point state until the first line is within 1e-4 of its height
-//    of the targets; then they are frozen and the grid equations converge to `tolerance`.
+//    chain of its eta neighbours); a step of the corrections that reverses the last one may move
+//    the first line by at most half its height, or by its initial error where that is larger,
+//    since the response steepens with the move (full steps around NACA 0006's nose, radius 0.004
+//    chord, overshot, alternated and folded the leading-edge cell). P0 is scaled by alpha(first
+//    line) / alpha so that its push, not its value, decays (alpha grows by orders of magnitude off
+//    a wall). The corrections are part of the accelerated fixed-point state until the first line
+//    is within 1e-4 of its height of the targets; then they are frozen and the grid equations
+//    converge to `tolerance`.
 //    `WallControl::Hold` instead places the first line on the normals and keeps it there.
 //  - Cuts: an O-grid's branch cut (i periodic) and a C-grid's wake cut (the first and last
 //    `wake_points` points of j = 0 coincide) are solved through as periodic conditions, so grid

@@ -1,0 +1,48 @@
+"""Elliptic O-grids around thin sharp sections (issue 3): NACA 0006's nose (radius 0.004 chord)
+folded its leading-edge cell under full Hilgenstock-White steps, which overshot and alternated; a
+step that reverses the last one now moves the first line by at most half its height (elliptic.cpp)."""
+import numpy as np
+import pytest
+
+from meshloom.structured import elliptic, naca
+from meshloom.structured.airfoil_grids import airfoil_grid
+
+FIRST_CELL = 1.04e-5
+
+
+def signed_areas(p):
+    d1 = p[1:, 1:] - p[:-1, :-1]
+    d2 = p[:-1, 1:] - p[1:, :-1]
+    return d1[..., 0] * d2[..., 1] - d1[..., 1] * d2[..., 0]
+
+
+@pytest.mark.parametrize("code", ["0006", "0008"])
+def test_thin_section_o_grid_is_unfolded_and_meets_the_wall_targets(code):
+    # 0006 folded at (174, 0), iteration 41; 0008 converged but its first line strayed 1.6 heights.
+    g = airfoil_grid(naca(code), "O", ni=350, nj=100, first_cell=FIRST_CELL, farfield=15.0, method="elliptic")
+    r = g.report()
+    assert r["folded_cells"] == 0
+    assert r["wall_orthogonality_max_deviation_deg"] < 0.5
+    assert abs(r["first_cell_min"] / FIRST_CELL - 1) < 0.01 and abs(r["first_cell_max"] / FIRST_CELL - 1) < 0.01
+    assert not any("not converged" in note for note in g.notes)
+
+
+def test_thin_section_o_grid_converges_from_the_hyperbolic_grid():
+    # The solve airfoil_grid runs (held branch cut from the sharp trailing edge), on the thinnest
+    # section tried and on a coarser grid, called directly for its convergence figures.
+    start = airfoil_grid(naca("0004"), "O", ni=250, nj=80, first_cell=FIRST_CELL, farfield=15.0).grid.points
+    r = elliptic(start, periodic_i=True, periodic_cut=False, first_cell=FIRST_CELL)
+    assert r.converged and r.residual < 1e-8 < r.initial_residual
+    assert r.wall_angle_max_deg < 0.5 and r.first_cell_max_error < 0.01
+    sign = np.sign(signed_areas(start).sum())
+    assert (sign * signed_areas(r.grid.points) > 0).all()
+    np.testing.assert_array_equal(r.grid.points[0], start[0])  # the held cut stays
+    np.testing.assert_array_equal(r.grid.points[:, 0], start[:, 0])  # the wall points stay
+
+
+def test_thin_section_c_grid_is_unfolded_and_meets_the_wall_targets():
+    g = airfoil_grid(naca("0006"), "C", ni=350, nj=100, first_cell=FIRST_CELL, farfield=15.0, method="elliptic")
+    r = g.report()
+    assert r["folded_cells"] == 0 and r["wall_orthogonality_max_deviation_deg"] < 0.5
+    assert abs(r["first_cell_min"] / FIRST_CELL - 1) < 0.01 and abs(r["first_cell_max"] / FIRST_CELL - 1) < 0.01
+    assert not any("not converged" in note for note in g.notes)
