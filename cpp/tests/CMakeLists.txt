@@ -21,6 +21,7 @@ add_executable(meshloom_tests
   test_successive_layers.cpp
   test_elliptic.cpp
   test_elliptic_3d.cpp
+  test_elliptic_thin.cpp
   test_cgns.cpp
 )
 target_link_libraries(meshloom_tests PRIVATE meshloom::meshloom GTest::gtest_main)
