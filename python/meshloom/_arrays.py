@@ -50,3 +50,14 @@ def positive_number(value, name: str) -> float:
     if not (math.isfinite(v) and v > 0):
         raise InputError(f"{name} must be positive, got {value!r}")
     return v
+
+
+def non_negative_number(value, name: str) -> float:
+    """``value`` as a float; InputError naming ``name`` unless it is finite and >= 0."""
+    try:
+        v = float(value)
+    except (TypeError, ValueError):
+        raise InputError(f"{name} must be a number, got {value!r}") from None
+    if not (math.isfinite(v) and v >= 0):
+        raise InputError(f"{name} must be finite and >= 0, got {value!r}")
+    return v

@@ -502,7 +502,13 @@ EllipticResult elliptic_2d(const Grid2& initial, const EllipticOptions& o) {
   Eigen::MatrixXd defect(n, 2);
   // Rows and defects of the grid equations, and the control part of the fixed-point map, at the
   // current state: returns the relative residual of both.
-  const double gain = 1.0;  // of the wall corrections
+  // Each map step moves the wall corrections by 0.4 of the first line's miss over its response:
+  // the response steepens with the move (below), so full steps overshoot; with them the NACA 0012
+  // C-grid took 37 outer iterations at 350 x 100 and 74 at 1400 x 400 (the control loop, not the
+  // grid equations, set the pace) and coarse thin-section O-grids (NACA 0004-0006, 250 x 80)
+  // folded; at 0.4: 23-27 iterations at every size from 176 x 50 to 1400 x 400, no folds. 0.4 is
+  // also the 3-D solver's gain.
+  const double gain = 0.4;
   // A step of the wall corrections (accelerated, plain or damped) that reverses a point's last
   // step may move its first line by at most `max_move` of its height, or by its initial error
   // where that is larger. The chain gains are exact for small moves (1 % off on NACA 0006), but

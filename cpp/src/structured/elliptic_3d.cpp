@@ -350,7 +350,6 @@ Elliptic3dResult elliptic_3d(const Grid3& initial, const Elliptic3dOptions& o) {
     const std::size_t d = std::size_t(int(w) / 2), e1 = (d + 1) % 3, e2 = (d + 2) % 3;
     const bool at_max = int(w) % 2 == 1;
     const long side = at_max ? -1 : 1;
-    const std::size_t before = wall.size();
     std::array<std::size_t, 3> c{};
     c[d] = at_max ? S.n[d] - 1 : 0;
     for (std::size_t a = S.first[e1]; a < S.first[e1] + S.m[e1]; ++a)
@@ -387,13 +386,18 @@ Elliptic3dResult elliptic_3d(const Grid3& initial, const Elliptic3dOptions& o) {
         ++claims[std::size_t(long(p.c) + p.step)];
         wall.push_back(std::move(p));
       }
-    require(wall.size() > before, std::string("walls: face ") + (at_max ? "max " : "min ") + names[d] +
-                                      " has no wall point under control (all on edges or corners)");
   }
   // Where two walls meet, a first point belongs to both lines: neither holds it.
   wall.erase(std::remove_if(wall.begin(), wall.end(),
                             [&](const WallPoint& p) { return claims[std::size_t(long(p.c) + p.step)] > 1; }),
              wall.end());
+  for (BlockFace w : walls) {  // after the shared points are gone, so a face left with none is told
+    const std::size_t d = std::size_t(int(w) / 2);
+    const bool at_max = int(w) % 2 == 1;
+    require(std::any_of(wall.begin(), wall.end(), [&](const WallPoint& p) { return p.d == d && (p.step < 0) == at_max; }),
+            std::string("walls: face ") + (at_max ? "max " : "min ") + names[d] +
+                " has no wall point under control (all on edges, corners or first points shared with another wall)");
+  }
   const std::size_t nw = wall.size();
   std::vector<double> decay(*std::max_element(S.n.begin(), S.n.end()), 0.0);
   for (std::size_t l = 1; l < decay.size(); ++l) decay[l] = std::exp(-o.wall_decay * double(l - 1));

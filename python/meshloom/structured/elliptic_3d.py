@@ -12,6 +12,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from .._arrays import non_negative_number
 from .._core import InputError
 from .._core import structured as _s
 from ..progress import ProgressArg, progress_callback
@@ -37,6 +38,8 @@ class Elliptic3DResult:
 
 
 def _faces(walls) -> list[int]:
+    if isinstance(walls, (bytes, bytearray)) or not isinstance(walls, (str, list, tuple, set, frozenset)):
+        raise InputError(f"walls must be a face name or a collection of names ({', '.join(FACES)}), got {walls!r}")
     names = [walls] if isinstance(walls, str) else list(walls)
     for face in names:
         if not isinstance(face, str) or face not in FACES:
@@ -79,10 +82,10 @@ def elliptic_3d(grid, *, periodic=(False, False, False), control: str = "initial
         if isinstance(value, bool) or not isinstance(value, (int, np.integer)) or value < 0:
             raise InputError(f"{label} must be a non-negative integer, got {value!r}")
     faces = _faces(walls)
+    decay, first = non_negative_number(wall_decay, "wall_decay"), non_negative_number(first_cell, "first_cell")
     with progress_callback(progress, int(np.prod(np.shape(points)[:3]))) as callback:
         out = _s.elliptic_3d(points, [bool(f) for f in flags], control == "initial", int(smoothing_passes),
-                             float(tolerance), int(max_iterations), callback, faces, float(wall_decay),
-                             float(first_cell))
+                             float(tolerance), int(max_iterations), callback, faces, decay, first)
     return Elliptic3DResult(StructuredGrid(out["points"], name=name), int(out["iterations"]), float(out["residual"]),
                             bool(out["converged"]), float(out["initial_residual"]), int(out["linear_iterations"]),
                             int(out["wall_points"]), float(out["wall_angle_max_deg"]),

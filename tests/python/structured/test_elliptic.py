@@ -268,20 +268,16 @@ def test_multigrid_solves_the_airfoil_c_grid_under_strong_control():
 
 
 def test_multigrid_falls_back_to_the_direct_solver_when_a_step_fails():
-    # Around the sharp trailing edges of thick sections (first cell 1e-3, the branch cut held) the
-    # multigrid correction fails within a few iterations on some of them (which ones moves with
-    # the start grid): the LU's exact correction takes over and each run converges to its grid.
-    fell_back = []
-    for code in ("2418", "4418", "0021"):
-        g = airfoil_grid(naca(code), "O", 176, 50, 1e-3, 15.0)
-        kw = dict(periodic_i=True, periodic_cut=False, first_cell=1e-3)
-        mg = elliptic(g.grid, **kw)
-        assert mg.converged and mg.krylov_iterations > 0
-        if not mg.multigrid:
-            fell_back.append(code)
-            direct = elliptic(g.grid, linear_solver="direct", **kw)
-            assert direct.converged and _relative_gap(mg.grid.points, direct.grid.points) < 1e-3
-    assert fell_back
+    # Around the thin nose of NACA 0004 (O-grid 250 x 80, first cell 1e-4, the branch cut held) the
+    # multigrid correction fails at some iteration: the LU's exact correction takes over and the
+    # run converges to the LU's grid. (Which cases fail moves with the start grid and the wall
+    # control: this one was found by a sweep over sections, sizes and first cells.)
+    g = airfoil_grid(naca("0004"), "O", 250, 80, 1e-4, 15.0)
+    kw = dict(periodic_i=True, periodic_cut=False, first_cell=1e-4)
+    mg = elliptic(g.grid, **kw)
+    direct = elliptic(g.grid, linear_solver="direct", **kw)
+    assert mg.converged and not mg.multigrid and mg.krylov_iterations > 0
+    assert direct.converged and _relative_gap(mg.grid.points, direct.grid.points) < 1e-3
 
 
 @pytest.mark.parametrize("code", ["0012", "4415"])

@@ -95,6 +95,17 @@ def test_bad_wall_options_raise_input_error():
         elliptic_3d(wx.sheared_annulus(17, 9, 5), periodic=(True, False, False), walls="imax")
     with pytest.raises(meshloom.InputError, match="at least 4"):
         elliptic_3d(wx.twisted_shell(9, 3), walls={"kmin", "kmax"})
+    for walls in (None, 5, b"kmin"):
+        with pytest.raises(meshloom.InputError, match="walls must be a face name"):
+            elliptic_3d(p0, walls=walls)
+    for first in ("abc", None):
+        with pytest.raises(meshloom.InputError, match="first_cell must be a number"):
+            elliptic_3d(p0, walls="kmin", first_cell=first)
+    # A 3 x 6 x 6 box: walls kmin and imin share every first point kmin has off its edges.
+    u, v = np.linspace(0, 1, 3), np.linspace(0, 1, 6)
+    box = np.stack(np.meshgrid(u, v, v, indexing="ij"), axis=-1)
+    with pytest.raises(meshloom.InputError, match="face min k has no wall point"):
+        elliptic_3d(box, walls={"kmin", "imin"})
 
 
 def test_plot_wall_cases_writes_a_picture(tmp_path):

@@ -19,9 +19,9 @@
 //  - Wall control on j = 0 (its wall part for a C-grid; not at corners of the wall, where the
 //    wall turns by more than 60 degrees, nor at a held branch cut), Hilgenstock-White type: corrections
 //    P0(i), Q0(i) act on the first interior line and decay as exp(-decay (j - 1)) into the field;
-//    each outer iteration moves them by the lean of the first line off the wall normal and by its
-//    height error, divided by the first line's response to P0 and Q0 (the grid line taken as a
-//    chain of its eta neighbours); a step of the corrections that reverses the last one may move
+//    each outer iteration moves them by 0.4 of the lean of the first line off the wall normal and
+//    of its height error, divided by the first line's response to P0 and Q0 (the grid line taken as
+//    a chain of its eta neighbours; full steps overshoot); a step of the corrections that reverses the last one may move
 //    the first line by at most half its height, or by its initial error where that is larger,
 //    since the response steepens with the move (full steps around NACA 0006's nose, radius 0.004
 //    chord, overshot, alternated and folded the leading-edge cell). P0 is scaled by alpha(first
