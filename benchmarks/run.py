@@ -102,10 +102,15 @@ def main() -> int:
     parser.add_argument("--child", nargs=2, metavar=("CASE", "IMPL"), help=argparse.SUPPRESS)
     parser.add_argument("--repeats", type=int, default=3, help="runs per implementation (best time is kept)")
     parser.add_argument("--output", help="write the results table (Markdown) to this file")
+    parser.add_argument("--only", help="comma-separated benchmark modules to run (e.g. elliptic,cascade_shift); "
+                                       "their sections are replaced, the others kept")
     args = parser.parse_args()
     if args.child:
         print(json.dumps(run_once(*args.child)))
         return 0
+    machine = f"{platform.machine()}, {os.cpu_count()} cores, Python {platform.python_version()}, numpy {np.__version__}"
+    if args.only:
+        return run_sections(args.only.split(","), machine, args.output)
 
     cases = {"tfi2d": "2-D TFI, 2001 x 2001", "tfi3d": "3-D TFI, 201^3"}
     rows = []
@@ -118,7 +123,6 @@ def main() -> int:
               f"speed-up {anchor['seconds'] / ours['seconds']:.1f}x, peak {ours['peak_bytes'] / ours['output_bytes']:.2f}x output "
               f"(numpy {anchor['peak_bytes'] / anchor['output_bytes']:.2f}x), max difference {diff:.1e}", flush=True)
 
-    machine = f"{platform.machine()}, {os.cpu_count()} cores, Python {platform.python_version()}, numpy {np.__version__}"
     lines = ["| case | meshloom [s] | numpy anchor [s] | speed-up (goal >= 10x) | meshloom peak / output (goal <= 2x) "
              "| numpy peak / output | max difference |", "|---|---:|---:|---:|---:|---:|---:|"]
     for label, ours, anchor, diff in rows:
@@ -130,21 +134,33 @@ def main() -> int:
     if args.output:
         write_section(Path(args.output), "Transfinite interpolation", machine, table)
 
-    # One section per module: each exposes run() -> Markdown table lines and documents its method.
-    sections = [("airfoil", "Airfoil grids"), ("elliptic", "Elliptic 2-D: control functions and solver scaling"),
-                ("topologies", "Airfoil and cascade topologies"), ("ogrid_te", "O-grid around a sharp trailing edge"),
-                ("cascade_blunt", "Cascades with blunt trailing edges"),
-                ("cascade_shift", "Cascade passages: index-shifted periodic matching"),
-                ("hyperbolic_3d", "Hyperbolic 3-D extrusion"), ("elliptic_3d", "Elliptic 3-D grids"),
-                ("elliptic_3d_wall", "Elliptic 3-D wall control"), ("isosurface", "Iso-surfaces"),
-                ("image", "Segmentation and boundary points"), ("loops", "Loop removal"),
-                ("fuzzy_pictures", "Fuzzy connectedness and pictures")]
-    for module_name, title in sections:
+    return run_sections([name for name, _ in SECTIONS], machine, args.output)
+
+
+# One section per module: each exposes run() -> Markdown table lines and documents its method.
+SECTIONS = [("airfoil", "Airfoil grids"), ("elliptic", "Elliptic 2-D: control functions and solver scaling"),
+            ("elliptic_thin", "Elliptic 2-D around thin sections"),
+            ("topologies", "Airfoil and cascade topologies"), ("ogrid_te", "O-grid around a sharp trailing edge"),
+            ("cascade_blunt", "Cascades with blunt trailing edges"),
+            ("cascade_shift", "Cascade passages: index-shifted periodic matching"),
+            ("hyperbolic_3d", "Hyperbolic 3-D extrusion"), ("elliptic_3d", "Elliptic 3-D grids"),
+            ("elliptic_3d_wall", "Elliptic 3-D wall control"), ("isosurface", "Iso-surfaces"),
+            ("image", "Segmentation and boundary points"), ("loops", "Loop removal"),
+            ("fuzzy_pictures", "Fuzzy connectedness and pictures")]
+
+
+def run_sections(names: list[str], machine: str, output: str | None) -> int:
+    titles = dict(SECTIONS)
+    unknown = [name for name in names if name not in titles]
+    if unknown:
+        raise SystemExit(f"unknown benchmark module(s) {', '.join(unknown)}; known: {', '.join(titles)}")
+    for module_name in names:
+        title = titles[module_name]
         module = importlib.import_module(module_name)
         table = "\n".join(module.run())
         print(f"## {title}\n{table}", flush=True)
-        if args.output:
-            write_section(Path(args.output), title, machine, table, module.__doc__.strip())
+        if output:
+            write_section(Path(output), title, machine, table, module.__doc__.strip())
     return 0
 
 
