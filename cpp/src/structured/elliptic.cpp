@@ -506,7 +506,7 @@ EllipticResult elliptic_2d(const Grid2& initial, const EllipticOptions& o) {
   // the response steepens with the move (below), so full steps overshoot; with them the NACA 0012
   // C-grid took 37 outer iterations at 350 x 100 and 74 at 1400 x 400 (the control loop, not the
   // grid equations, set the pace) and coarse thin-section O-grids (NACA 0004-0006, 250 x 80)
-  // folded; at 0.4: 23-27 iterations at every size from 176 x 50 to 1400 x 400, no folds. 0.4 is
+  // folded; at 0.4: 22-28 iterations at every size from 176 x 50 to 1400 x 400, no folds. 0.4 is
   // also the 3-D solver's gain.
   const double gain = 0.4;
   // A step of the wall corrections (accelerated, plain or damped) that reverses a point's last
