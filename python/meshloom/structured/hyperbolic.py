@@ -34,7 +34,10 @@ def hyperbolic(curve, distances, *, periodic: bool = False, ends=("free", "free"
     dissipation: Chan-Steger smoothing coefficient (scaled by the step-to-spacing ratio, the
         distance from the wall and a grid-convergence sensor; implicit = 2x explicit).
     area_smoothing: neighbour-averaging passes of the cell areas per layer, weighted from 0 at the
-        wall to 1/2 at the outer layer; they keep lines from converging at concave corners.
+        wall to 1/2 at the outer layer (in full where the step is at least 4 spacings along the
+        layer, less where it is shorter); they keep lines from converging at concave corners.
+    Each line aims at its layer's distance: one that lags behind catches up, one ahead of it is
+    not pulled back (that would undo the area smoothing that spreads converging lines).
     A sharp convex corner (the curve turning away from the grid by more than 120 degrees, such as
     an O-grid's sharp trailing edge) marches along the wall's bisector through exactly the
     requested distances and its neighbours fan out around it.

@@ -37,8 +37,9 @@ struct HyperbolicOptions {
   // smoothing.
   double dissipation = 0.4;
   // Passes of neighbour averaging of the cell areas along each layer; their weight grows from 0 at
-  // the wall to 1/2 at the outer layer. It is what keeps grid lines from converging at a concave
-  // corner (a C-grid's trailing edge) over many layers.
+  // the wall to 1/2 at the outer layer, and at each point with its step relative to its spacing
+  // along the layer (in full from 4 spacings). It is what keeps grid lines from converging at a
+  // concave corner (a C-grid's trailing edge) over many layers.
   int area_smoothing = 10;
   ProgressCallback progress;
 };
