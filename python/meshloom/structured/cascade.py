@@ -140,7 +140,9 @@ class CascadeGrid:
             "topology": self.topology, "points": [list(b.index_shape) for b in self.multiblock.blocks],
             "seconds": self.seconds, "chord": self.chord, "pitch_chords": self.pitch / self.chord,
             "stagger_deg": self.stagger, "inlet_angle_deg": self.inlet_angle, "outlet_angle_deg": self.outlet_angle,
-            "folded_cells": int(sum(q.folded for q in qualities)),
+            # Any non-positive corner Jacobian: a dart-shaped cell is as unusable as a folded one.
+            "folded_cells": int(sum(np.count_nonzero((q.fields["min_corner_jacobian"] <= 0) |
+                                                     (q.fields["jacobian"] <= 0)) for q in qualities)),
             "min_cell_area": float(min(np.min(q.fields["jacobian"]) for q in qualities)),
             "max_skew_deg": float(np.nanmax(skew)), "median_skew_deg": float(np.nanmedian(skew)),
             "max_normal_growth": float(growth.max()), "median_normal_growth": float(np.median(growth.max(axis=1))),
@@ -253,10 +255,8 @@ def _outlet_lines(a: np.ndarray, b: np.ndarray, angle: float, downstream: float,
 
 def _checked_base_block(base: np.ndarray, lower: np.ndarray, upper: np.ndarray) -> StructuredGrid:
     block = StructuredGrid(base_block(base, lower, upper), name="base")
-    count, where = _folds(block.points)
-    if count:
-        raise MeshingError(f"the base block behind the blunt trailing edge folds at cell {where}: the outlet "
-                           "angle runs too close to the base's direction")
+    _check_unfolded(block.points, "base block behind the blunt trailing edge",
+                    "the outlet angle runs too close to the base's direction")
     return block
 
 
@@ -366,9 +366,12 @@ def cascade_grid(blade, pitch: float, *, chord: float = 1.0, stagger: float | No
             other = redistribute(section, 2 * n_top - 1, le_ds, te_ds, n_base)
             top = place_blade(other.points, other.leading_edge, other.trailing_edge, chord, gamma)[n_top - 1:]
             walls = top, np.vstack([placed[:n_blade], top[1:]])
-        return _passage_block(upper, walls[0], s, chord, gamma, beta1, beta2, n_rest, upstream, downstream,
-                              le_ds * chord, te_ds * chord, nj, first_cell * chord, nose, orthogonal, progress,
-                              trial_notes, shift=shift), walls[1]
+        passage = _passage_block(upper, walls[0], s, chord, gamma, beta1, beta2, n_rest, upstream, downstream,
+                                 le_ds * chord, te_ds * chord, nj, first_cell * chord, nose, orthogonal, progress,
+                                 trial_notes, shift=shift)
+        if base is not None:  # the base block's lines depend on the shift: a candidate that folds it is rejected
+            _checked_base_block(base, passage.down_lines[1], passage.down_lines[0])
+        return passage, walls[1]
 
     if shift == "auto":
         m1, m2 = _auto_shifts(upper[0], upper[-1], s, chord, beta1, beta2, n_rest, upstream, downstream,
@@ -462,10 +465,12 @@ def _least_skew(build, candidates, notes):
     """(shift, build's result) of the candidate shift whose passage block has the least largest
     skew (the first of equals). The offsets from the flow angle and spacing give the least skew in
     the extensions, but at the blade's edges the lines between the two walls' corners may be worse
-    than unshifted ones (a fine LE spacing, a round O block's front): the old matching (the last
-    candidate) is always tried, so "auto" never makes the worst cell worse. ``build(shift, notes)``
-    returns a tuple whose first item is the _Passage; if every candidate fails, the last one's
-    error is raised (the unshifted grid's, as without a shift)."""
+    than unshifted ones (a fine LE spacing, a round O block's front): the axial matching (the last
+    candidate) is always tried, so "auto" never makes the worst cell worse. A candidate whose
+    blocks have a cell with a non-positive corner Jacobian is rejected (build raises MeshingError,
+    see _check_unfolded). ``build(shift, notes)`` returns a tuple whose first item is the _Passage;
+    if every candidate fails, the last one's error is raised (the axial grid's, naming the block,
+    the cell and its position)."""
     best, error = None, None
     for shift in dict.fromkeys(candidates):
         trial_notes: list[str] = []
@@ -621,13 +626,8 @@ def _passage_block(upper, lower, s, chord, gamma, beta1, beta2, n_rest, upstream
         notes.append("Hermite (orthogonal) blending at the blade folded this passage; the grid is linear TFI")
         orthogonal = False
         points = build(False)
-    count, where = _folds(points)
-    if count:
-        i, j = where
-        x, y = points[i, j]
-        raise MeshingError(f"the H-grid folds: {count} cell(s) with non-positive area, the first at cell "
-                           f"(i={i}, j={j}) near ({x:.4g}, {y:.4g}); try more points, a larger pitch, "
-                           "angles nearer the stagger or another periodic shift")
+    _check_unfolded(points, "passage H block", "try more points, a larger pitch, angles nearer the stagger or "
+                    "another periodic shift")
     return _Passage(points, i_le, i_te, j_le, j_te, i_nose, i_tail, orthogonal, down_lines)
 
 
@@ -686,6 +686,7 @@ def _o_type(placed, upper, lower, s, chord, gamma, beta1, beta2, n_rest, upstrea
                            f"chords, {len(base)} points) with a first cell of {first_cell:g} chords; give a "
                            "te_spacing near the base's thickness, a smaller first_cell, or use topology 'C' or 'H' "
                            "(a base block behind the trailing edge)") from None
+    _check_unfolded(o_block, "O block around the blade", f"use a thinner O block (o_thickness {o_thickness:g})")
     outer = o_block[:, -1]
     closed = outer
     if _segments_cross(closed, closed + [0.0, s]):
@@ -735,9 +736,6 @@ def _o_type(placed, upper, lower, s, chord, gamma, beta1, beta2, n_rest, upstrea
                    for face, r, kind in pairs[2]]
     multi = MultiBlockGrid([StructuredGrid(o_block, name="o-block"), h], connections, boundaries)
     multi.check(1e-12)
-    count, where = _folds(o_block)
-    if count:
-        raise MeshingError(f"the O block around the blade folds at cell {where}: use a thinner O block")
     _inner_block_note(notes, "O")
     _shift_note(notes, shift)
     if base is None:
@@ -782,6 +780,9 @@ def _c_type(placed, s, chord, gamma, beta1, beta2, n, n_rest, upstream, downstre
     distances = layer_distances(n_c, first_cell * chord, thickness * chord)
     c_block = hyperbolic(curve, distances, ends=("constant-x", "constant-x"), progress=progress,
                          name="c-block").points
+    # Its ends are held on the outlet plane: a thick block at a steep outlet angle skews the end
+    # cells into darts there (NACA 6412 at stagger 60, 0.1 chords thick; 0.05 built).
+    _check_unfolded(c_block, "C block around the blade", f"use a thinner C block (o_thickness {thickness:g})")
     outer = c_block[:, -1]
     if _segments_cross(outer, outer + [0.0, s]):
         raise InputError(f"the C block ({thickness:g} chords thick) of one blade overlaps the next blade's at "
@@ -818,9 +819,6 @@ def _c_type(placed, s, chord, gamma, beta1, beta2, n, n_rest, upstream, downstre
     m1, m2 = shift
     points, h_le, h_end, orthogonal = p.points, p.i_le, len(p.points) - 1, p.orthogonal
     (up_a, up_b), _, teeth = shifted_pairs(h_le, h_end, h_end, m1, 0)
-    count, where = _folds(c_block)
-    if count:
-        raise MeshingError(f"the C block around the blade folds at cell {where}: use a thinner C block")
     _inner_block_note(notes, "C")
     h = StructuredGrid(points, name="passage")
     blocks = [StructuredGrid(c_block, name="c-block"), h]
@@ -926,9 +924,25 @@ def _nose_pair(upper: np.ndarray, lower: np.ndarray, nose: float) -> tuple[int, 
     return tuple(min(max(int(np.searchsorted(arc(c), nose * chord)), 2), len(c) - 3) for c in (upper, lower))
 
 
+def _bad_cells(points: np.ndarray) -> np.ndarray:
+    """(i, j) of the cells with a non-positive Jacobian at any corner (the quality module's corner
+    Jacobians): a dart-shaped (non-convex) cell passes the centre and diagonal tests but a solver
+    sees a negative volume at its reflex corner, so it counts as folded."""
+    fields = grid_quality(StructuredGrid(points)).fields
+    return np.argwhere((fields["min_corner_jacobian"] <= 0) | (fields["jacobian"] <= 0))
+
+
 def _folds(points: np.ndarray) -> tuple[int, tuple[int, int] | None]:
-    """(number of cells with signed area <= 0, the first of them)."""
-    d1 = points[1:, 1:] - points[:-1, :-1]
-    d2 = points[:-1, 1:] - points[1:, :-1]
-    bad = np.argwhere(d1[..., 0] * d2[..., 1] - d1[..., 1] * d2[..., 0] <= 0)
+    """(number of folded cells, see _bad_cells, the first of them)."""
+    bad = _bad_cells(points)
     return len(bad), (tuple(int(v) for v in bad[0]) if len(bad) else None)
+
+
+def _check_unfolded(points: np.ndarray, block: str, advice: str) -> None:
+    """MeshingError naming the block, the count, the first folded cell and where it is."""
+    count, where = _folds(points)
+    if count:
+        i, j = where
+        x, y = points[i:i + 2, j:j + 2].reshape(-1, 2).mean(axis=0)
+        raise MeshingError(f"the {block} folds: {count} cell(s) with a non-positive corner Jacobian, the first at "
+                           f"cell (i={i}, j={j}) near ({x:.4g}, {y:.4g}); {advice}")

@@ -251,3 +251,40 @@ def test_su2_markers_take_the_saw_teeth(rows, tmp_path):
     counts = {text[k + 1]: int(text[k + 3]) for k, word in enumerate(text) if word == "MARKER_TAG="}
     assert counts["inlet"] == nj - 1 + m1 and counts["outlet"] == nj - 1 + m2
     assert counts["periodic_lower"] == counts["periodic_upper"]  # every periodic edge has its partner
+
+
+STEEP_C = [("6412", 1.0, dict(stagger=60)), ("0012", 1.0, dict(stagger=45)), ("0012", 0.9, dict(stagger=-40))]
+
+
+@pytest.mark.parametrize("code,pitch,angles", STEEP_C)
+@pytest.mark.parametrize("topology", ["H", "O", "C"])
+def test_steep_rows_build_without_dart_cells_or_raise(code, pitch, angles, topology):
+    # A dart-shaped cell has a positive centre Jacobian but a non-positive one at its reflex corner.
+    try:
+        result = cascade_grid(code, pitch, topology=topology, **angles)
+    except meshloom.MeshingError as error:
+        assert "cell (i=" in str(error) and "block" in str(error)
+        return
+    for b in result.multiblock.blocks:
+        assert grid_quality(b).summary["nonpositive_corner_jacobians"] == 0, (b.name, result.shift)
+    assert result.report()["folded_cells"] == 0
+
+
+def test_thick_c_block_at_a_steep_outlet_raises_and_a_thinner_one_builds():
+    # The C block's ends are held on the outlet plane: 0.1 chords thick at stagger 60 its end cells are darts.
+    with pytest.raises(meshloom.MeshingError, match="C block around the blade folds.*o_thickness"):
+        cascade_grid("6412", 1.0, topology="C", stagger=60)
+    result = cascade_grid("6412", 1.0, topology="C", stagger=60, o_thickness=0.05)
+    for b in result.multiblock.blocks:
+        assert grid_quality(b).fields["min_corner_jacobian"].min() > 0, b.name
+
+
+def test_report_counts_dart_cells_as_folded():
+    result = cascade_grid("6412", 0.8, **COMPRESSOR)
+    block = result.multiblock.blocks[0]
+    i, j = 80, 20  # pull one corner across its cell's diagonal: a dart, centre Jacobian still positive
+    p = block.points
+    p[i + 1, j + 1] = p[i, j] + 0.4 * (p[i + 1, j + 1] - p[i, j])
+    q = grid_quality(block)
+    assert q.folded == 0 and q.summary["nonpositive_corner_jacobians"] == 1
+    assert result.report()["folded_cells"] == q.summary["nonpositive_corner_jacobians"]
