@@ -89,12 +89,13 @@ class CascadeGrid:
     topology: str
     first_cell: float               # requested, in chords
     walls: list[tuple[str, tuple[int, int]]]   # (face, inclusive i-range) of the blade surfaces
-    orthogonal_range: tuple[int, int] | None   # i-range with Hermite (orthogonal) blending at the walls
+    orthogonal_range: tuple[int, int] | None   # i-range with Hermite (orthogonal) blending at both walls
     seconds: float
     notes: list[str] = field(default_factory=list)
     base: np.ndarray | None = None  # a blunt TE's base as placed: (m, 2) from blade[-1] to blade[0]
     shift: tuple[int, int] = (0, 0)  # index offsets of the upstream and downstream periodic pairs
     extensions: tuple = ()  # (block, (first, last cell row i)) of the inflow and the outflow extension
+    orthogonal_ranges: tuple = ()  # each wall's i-range with Hermite blending (as ``walls``; shifted they differ)
 
     @property
     def grid(self) -> StructuredGrid:
@@ -122,15 +123,16 @@ class CascadeGrid:
         qualities = [grid_quality(b) for b in self.multiblock.blocks]
         skew = np.concatenate([q.fields["max_angle_deviation_deg"].ravel() for q in qualities])
         angles, heights, hermite = [], [], []
-        for face, (i0, i1) in self.walls:
+        ranges = self.orthogonal_ranges or [self.orthogonal_range] * len(self.walls)
+        for (face, (i0, i1)), part in zip(self.walls, ranges):
             wall, first = (p[:, 0], p[:, 1]) if face == "jmin" else (p[:, -1], p[:, -2])
             tangent = np.gradient(wall, axis=0)[i0 + 1:i1]  # leading and trailing edges left out: corners
             off = (first - wall)[i0 + 1:i1]
             cross = tangent[:, 0] * off[:, 1] - tangent[:, 1] * off[:, 0]
             angles.append(np.degrees(np.arctan2(np.abs(np.einsum("ij,ij->i", tangent, off)), np.abs(cross))))
             heights.append(np.abs(cross) / np.linalg.norm(tangent, axis=1))
-            if self.orthogonal_range:
-                a, b = self.orthogonal_range
+            if part:
+                a, b = part
                 hermite.append(angles[-1][a - i0:b - i0 - 1])  # strictly inside: the ends are cut lines
         angle, height = np.concatenate(angles), np.concatenate(heights) / self.chord
         spacing = np.linalg.norm(np.diff(p, axis=1), axis=-1)
@@ -150,6 +152,7 @@ class CascadeGrid:
             "wall_orthogonality_max_deviation_deg_orthogonal_part":
                 float(np.concatenate(hermite).max()) if hermite else None,
             "orthogonal_part_i": list(self.orthogonal_range) if self.orthogonal_range else None,
+            "orthogonal_part_i_by_wall": [list(r) for r in self.orthogonal_ranges] or None,
             "first_cell_requested": self.first_cell,
             "first_cell_min": float(height.min()), "first_cell_max": float(height.max()),
             "periodic_max_mismatch": max((self.multiblock.mismatch(c) for c in periodic), default=0.0),
@@ -288,6 +291,9 @@ def cascade_grid(blade, pitch: float, *, chord: float = 1.0, stagger: float | No
     orthogonal: Hermite blending at the blade surfaces, except within ``nose`` chords (arc length)
         of the leading and trailing edges: grid lines leave the walls orthogonally with the exact
         first cell there; False gives linear TFI everywhere (first cell from the inlet clustering).
+        Each wall's part starts at its own nose (shifted, the two walls' noses are at different
+        i; report()["orthogonal_part_i_by_wall"]); where that folds, both walls have the part
+        clear of both noses (report()["orthogonal_part_i"], with a note).
     topology: "H" (one block, the blades' surfaces on its j = 0 and j = nj - 1 lines; a base block
         behind a blunt TE), "C" (a C block around the blade and its wake, see ``_c_type``) or "O" (an
         O block of ``o_layers`` points (default nj // 2) and ``o_thickness`` chords around the blade,
@@ -425,8 +431,8 @@ def cascade_grid(blade, pitch: float, *, chord: float = 1.0, stagger: float | No
     seconds = time.perf_counter() - start
     walls = [("jmin", (i_le, i_te)), ("jmax", (p.j_le, p.j_te))]
     return CascadeGrid(multi, placed, chord, s, gamma, beta1, beta2, topology, first_cell, walls,
-                       (p.i_nose, p.i_tail) if p.orthogonal else None, seconds, notes, base, shift,
-                       _extension_rows(0, p, ni))
+                       _both(p.hermite) if p.orthogonal else None, seconds, notes, base, shift,
+                       _extension_rows(0, p, ni), p.hermite)
 
 
 def _auto_shifts(le, te, s, chord, beta1, beta2, n_rest, upstream, downstream, le_ds, te_ds, n_blade,
@@ -443,6 +449,11 @@ def _auto_shifts(le, te, s, chord, beta1, beta2, n_rest, upstream, downstream, l
     m2 = best_shift(down_line, s, beta2, len(down_line) - 2, blade_at_start=True)
     room = n_blade // 2
     return m1, min(max(m2, m1 - room), m1 + room)
+
+
+def _both(ranges: tuple) -> tuple[int, int]:
+    """The i-range that every wall's range covers."""
+    return max(a for a, _ in ranges), min(b for _, b in ranges)
 
 
 def _extension_rows(block: int, p: _Passage, ni: int) -> tuple:
@@ -497,15 +508,15 @@ def _shift_note(notes: list[str], shift: tuple[int, int]) -> None:
 @dataclass
 class _Passage:
     """The H block of a passage and where its parts are: the j = 0 line has the LE at i_le and the
-    TE at i_te, the j = nj - 1 line at j_le = i_le + m1 and j_te = i_te + m2 (m1, m2 the shifts)."""
+    TE at i_te, the j = nj - 1 line at j_le = i_le + m1 and j_te = i_te + m2 (m1, m2 the shifts).
+    ``hermite``: where each wall's grid lines leave it orthogonally (when ``orthogonal``)."""
 
     points: np.ndarray
     i_le: int
     i_te: int
     j_le: int
     j_te: int
-    i_nose: int
-    i_tail: int
+    hermite: tuple  # each wall's (first, last) i with Hermite blending: j = 0, j = nj - 1
     orthogonal: bool
     down_lines: tuple | None = None  # a blunt TE's two downstream lines, equally long (for the base block)
 
@@ -571,25 +582,24 @@ def _passage_block(upper, lower, s, chord, gamma, beta1, beta2, n_rest, upstream
     # straight i-line between the leading edges of neighbouring blades leaves them tangent to the
     # nose (or outside the passage, when staggered) and linear TFI folds, so the edge lines leave
     # each edge along the bisector of the corner the boundary makes there. Hermite blending folds
-    # where the nose faces upstream, so only the blade piece between ``nose`` chords from either
-    # edge of both walls has it; the nose and tail pieces are linear.
+    # where the nose faces upstream, so each wall has it only between ``nose`` chords from its own
+    # edges and past the corners' cuts, which follow the bisectors (see _borrowed_ends) rather
+    # than the wall normal; the nose and tail pieces are linear. With shifts the two walls' noses
+    # are at different i and the pieces between them have it on one wall; where that folds, both
+    # walls get the part that is clear of both noses (one range), and where that folds too, none.
     k_bottom, k_top = _nose_pair(upper, lower, nose)
-    i_nose = max(i_le + k_bottom, j_le + k_top)
+    front = max(i_le, j_le) + 1
+    noses = (max(i_le + k_bottom, front), max(j_le + k_top, front))
     if to_outlet:
-        i_tail = len(bottom) - 1
+        tails = (len(bottom) - 1, len(bottom) - 1)
     else:
         k_bottom, k_top = _nose_pair(upper[::-1], lower[::-1], nose)
-        i_tail = min(i_te - k_bottom, j_te - k_top)
-    if i_tail <= i_nose + 1:
+        back = min(i_te, j_te) - 1
+        tails = (min(i_te - k_bottom, back), min(j_te - k_top, back))
+    if min(tails) <= max(noses) + 1:
         raise InputError(f"{len(upper)} blade_points leave no surface points between the nose and the tail "
                          f"({nose:g} chords from each edge): use more blade_points or a smaller nose")
     corners = {i_le, j_le} if to_outlet else {i_le, j_le, i_te, j_te}
-    inside = corners | ({i_nose} if to_outlet else {i_nose, i_tail})
-    bounds = [0] + sorted(inside) + [len(bottom) - 1]
-    if len(set(bounds)) != len(bounds):
-        raise InputError(f"periodic shift {shift} puts a blade edge on the inlet or outlet line: use a smaller "
-                         "shift or longer extensions")
-    hermite_piece = bounds.index(i_nose)
     # Edge lines bulge to follow their bisectors; the nose and tail lines (no corner) stay straighter,
     # nearer the Hermite piece's own lines (a pull of 0.3 gave the least skew in trials).
     # Shifted, the edge cuts of a corner run side by side (see _borrowed_ends): less bulge (0.5
@@ -599,17 +609,27 @@ def _passage_block(upper, lower, s, chord, gamma, beta1, beta2, n_rest, upstream
             return 0.3
         return 0.5 if (m1 and i in (i_le, j_le)) or (m2 and i in (i_te, j_te)) else 1.0
 
-    cuts = [inlet] + [_edge_line(bottom, top, i, across, pull(i), _borrowed_ends(i, (i_le, i_te), (j_le, j_te)))
-                      for i in bounds[1:-1]] + [outlet]
-    walls = {"bottom": wall_spacing, "top": wall_spacing}
+    own = tuple(zip(noses, tails))
+    common = ((max(noses), min(tails)),) * 2
 
-    def build(hermite: bool) -> np.ndarray:
+    def build(hermite: tuple | None) -> np.ndarray:
+        """The block with Hermite blending at wall w over hermite[w] (j = 0, j = nj - 1; None: linear)."""
+        ranges = hermite or common  # linear: cut where the one range would be
+        inside = corners | {r[0] for r in ranges} | (set() if to_outlet else {r[1] for r in ranges})
+        bounds = [0] + sorted(inside) + [len(bottom) - 1]
+        if len(set(bounds)) != len(bounds):
+            raise InputError(f"periodic shift {shift} puts a blade edge on the inlet or outlet line: use a smaller "
+                             "shift or longer extensions")
+        cuts = [inlet] + [_edge_line(bottom, top, i, across, pull(i), _borrowed_ends(i, (i_le, i_te), (j_le, j_te)))
+                          for i in bounds[1:-1]] + [outlet]
         parts = []
         for k in range(len(bounds) - 1):
             rows = slice(bounds[k], bounds[k + 1] + 1)
+            sides = {side: wall_spacing for side, (a, b) in zip(("bottom", "top"), hermite or ())
+                     if a <= bounds[k] and bounds[k + 1] <= b}
             try:
                 piece = tfi(bottom[rows], cuts[k + 1], top[rows][::-1], cuts[k][::-1],
-                            orthogonal=walls if hermite and k == hermite_piece else None, progress=progress)
+                            orthogonal=sides or None, progress=progress)
             except InputError as error:
                 if "clockwise" not in str(error):
                     raise
@@ -619,16 +639,32 @@ def _passage_block(upper, lower, s, chord, gamma, beta1, beta2, n_rest, upstream
                                  "stagger, a larger pitch, longer upstream/downstream extensions or another "
                                  "periodic shift") from None
             parts.append(piece.points if k == len(bounds) - 2 else piece.points[:-1])
-        return np.concatenate(parts)
+        points = np.concatenate(parts)
+        # A cut inside a wall's Hermite part is a cubic, its first point off the wall only near the
+        # normal and wall spacing (1.6 deg, 0.92 in trials): put it where the pieces around it have theirs.
+        for (a, b), (j0, j1, sign) in zip(hermite or (), ((0, 1, 1.0), (-1, -2, -1.0))):
+            for i in (i for i in bounds if a < i < b):
+                t = points[i + 1, j0] - points[i - 1, j0]
+                points[i, j1] = points[i, j0] + sign * wall_spacing * np.array([-t[1], t[0]]) / np.linalg.norm(t)
+        return points
 
-    points = build(orthogonal)
-    if orthogonal and _folds(points)[0]:
-        notes.append("Hermite (orthogonal) blending at the blade folded this passage; the grid is linear TFI")
-        orthogonal = False
-        points = build(False)
+    trials = ([own] if own != common else []) + [common] if orthogonal else []
+    for hermite in trials:
+        points = build(hermite)
+        if not _folds(points)[0]:
+            break
+    else:
+        hermite = None
+        if orthogonal:
+            notes.append("Hermite (orthogonal) blending at the blade folded this passage; the grid is linear TFI")
+            orthogonal = False
+        points = build(None)
     _check_unfolded(points, "passage H block", "try more points, a larger pitch, angles nearer the stagger or "
                     "another periodic shift")
-    return _Passage(points, i_le, i_te, j_le, j_te, i_nose, i_tail, orthogonal, down_lines)
+    if hermite == common and own != common:
+        notes.append(f"Hermite blending from each wall's own nose folded this passage: both walls have it over "
+                     f"i = {common[0][0]}..{common[0][1]} only, clear of both noses")
+    return _Passage(points, i_le, i_te, j_le, j_te, hermite or (), orthogonal, down_lines)
 
 
 def _upstream_line(le: np.ndarray, beta1: float, length_x: float, le_ds: float, n_up: int,

@@ -288,3 +288,22 @@ def test_report_counts_dart_cells_as_folded():
     q = grid_quality(block)
     assert q.folded == 0 and q.summary["nonpositive_corner_jacobians"] == 1
     assert result.report()["folded_cells"] == q.summary["nonpositive_corner_jacobians"]
+
+
+def test_each_wall_keeps_its_own_hermite_part(rows):
+    # Shifted, blade 1's LE is m1 points after blade 0's: the suction side's orthogonal part starts
+    # at its own nose, as in the axial grid, not m1 points later at the pressure side's.
+    new, old = rows["H", "auto"].report(), rows["H", "none"].report()
+    (a0, b0), (a1, b1) = new["orthogonal_part_i_by_wall"]
+    assert a0 == old["orthogonal_part_i_by_wall"][0][0] and a1 - a0 == rows["H", "auto"].shift[0]
+    g = rows["H", "auto"].grid.points
+    for (a, b), (j0, j1) in zip(((a0, b0), (a1, b1)), ((0, 1), (-1, -2))):
+        wall, first = g[a:b + 1, j0], g[a:b + 1, j1]
+        t = np.gradient(wall, axis=0)
+        t /= np.linalg.norm(t, axis=1)[:, None]
+        off = (first - wall)[1:-1]
+        t = t[1:-1]
+        height = np.abs(t[:, 0] * off[:, 1] - t[:, 1] * off[:, 0])
+        assert np.all(np.abs(np.einsum("ij,ij->i", t, off)) < 0.02 * height)  # within about 1 deg of the normal
+        np.testing.assert_allclose(height, 1e-3, rtol=0.01)
+    assert new["wall_orthogonality_max_deviation_deg_orthogonal_part"] < 1.0
