@@ -162,11 +162,13 @@ def _write_structured(grid, path: Path, fmt: str) -> None:
 
 def _periodic_shift_arg(text: str):
     """--periodic-shift: auto, none, M (both ends) or M1,M2 (upstream, downstream)."""
-    parts = text.split(",")
-    if len(parts) in (1, 2) and all(p.strip().lstrip("+-").isdigit() for p in parts):
-        values = [int(p) for p in parts]
+    import re
+
+    # ASCII digits only: str.isdigit() passes "²", which int() refuses.
+    if re.fullmatch(r"\s*[+-]?[0-9]+\s*(,\s*[+-]?[0-9]+\s*)?", text):
+        values = [int(p) for p in text.split(",")]
         return values[0] if len(values) == 1 else tuple(values)
-    return text  # auto / none, or a bad value the grid generator names
+    return text  # auto / none, or a bad value the grid generator names (InputError)
 
 
 def cmd_cascade(args) -> int:

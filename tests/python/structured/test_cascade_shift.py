@@ -307,3 +307,18 @@ def test_each_wall_keeps_its_own_hermite_part(rows):
         assert np.all(np.abs(np.einsum("ij,ij->i", t, off)) < 0.02 * height)  # within about 1 deg of the normal
         np.testing.assert_allclose(height, 1e-3, rtol=0.01)
     assert new["wall_orthogonality_max_deviation_deg_orthogonal_part"] < 1.0
+
+
+@pytest.mark.parametrize("bad", ["+-3", "²", "3,", "1,2,3", "--3"])
+def test_cli_rejects_malformed_shifts_with_a_message(bad, tmp_path, capsys):
+    out = tmp_path / "row.x"
+    assert main(["cascade", "--naca", "6412", "--pitch", "0.8", "--stagger", "30", f"--periodic-shift={bad}",
+                 "-o", str(out)]) != 0
+    assert "periodic_shift" in capsys.readouterr().err and not out.exists()
+
+
+def test_cli_accepts_signed_and_spaced_shifts(tmp_path):
+    out = tmp_path / "row.x"
+    assert main(["cascade", "--naca", "6412", "--pitch", "0.8", "--stagger", "30", "--periodic-shift=+4, 3",
+                 "-o", str(out)]) == 0
+    assert json.loads((tmp_path / "row-report.json").read_text())["periodic_shift"] == [4, 3]
