@@ -363,6 +363,7 @@ def cascade_grid(blade, pitch: float, *, chord: float = 1.0, stagger: float | No
 
     def build(shift, trial_notes):
         m1, m2 = shift
+        _check_shift_range(shift, *_extension_counts(n_rest, upstream, downstream, False))  # before the counts
         walls = lower, placed
         if m2 != m1:  # blade 1's pressure side gets m2 - m1 more points than blade 0's suction side
             n_top = n_blade + m2 - m1
@@ -550,9 +551,7 @@ def _passage_block(upper, lower, s, chord, gamma, beta1, beta2, n_rest, upstream
         raise ValueError("a C-type passage's downstream shift is made by its caller")
     if len(lower) != len(upper) + m2 - m1:
         raise ValueError(f"walls of {len(upper)} and {len(lower)} points do not fit the shifts {shift}")
-    if not (-(n_up - 2) <= m1 and (to_outlet or m2 <= n_down - 2)):
-        raise InputError(f"periodic shift ({m1}, {m2}) is larger than the extensions ({n_up} upstream, {n_down} "
-                         "downstream points): use a smaller shift or more points")
+    _check_shift_range(shift, n_up, None if to_outlet else n_down)
     # Periodic lines: upstream from the LE along the inlet angle, downstream from the TE along the outlet angle.
     up = _upstream_line(le, beta1, upstream * chord, le_ds, n_up, m1 != 0)
     down = _extension(te, beta2, downstream * chord, te_ds, n_down) if n_down else te[None]
@@ -667,6 +666,17 @@ def _passage_block(upper, lower, s, chord, gamma, beta1, beta2, n_rest, upstream
     return _Passage(points, i_le, i_te, j_le, j_te, hermite or (), orthogonal, down_lines)
 
 
+def _check_shift_range(shift: tuple[int, int], n_up: int, n_down: int | None) -> None:
+    """InputError unless each offset leaves its extension's line (n points, the blade edge included)
+    at least one periodic pair besides the edge: |m| <= n - 2, either sign (a partner further
+    away runs past the inlet or outlet; n_down None: no downstream extension, checked elsewhere)."""
+    for name, m, n in (("upstream", shift[0], n_up), ("downstream", shift[1], n_down)):
+        if n is not None and abs(m) > n - 2:
+            raise InputError(f"periodic shift {tuple(shift)}: the {name} offset {m} is out of range, |offset| must "
+                             f"be at most {n - 2} (the {name} extension has {n} points): use a smaller shift, more "
+                             "points or a longer extension")
+
+
 def _upstream_line(le: np.ndarray, beta1: float, length_x: float, le_ds: float, n_up: int,
                    shifted: bool) -> np.ndarray:
     """The upstream periodic line, inlet -> LE. Shifted, its spacing near the LE is half its mean
@@ -733,9 +743,12 @@ def _o_type(placed, upper, lower, s, chord, gamma, beta1, beta2, n_rest, upstrea
 
     def build(shift, trial_notes):
         m1, m2 = shift
-        if (m2 - m1) % 2 or abs(m2 - m1) // 2 > n - 9:
+        if (m2 - m1) % 2:
             raise InputError(f"periodic shift {shift}: around an O block the two offsets must differ by an even "
-                             f"number of points, at most {2 * (n - 9)} here")
+                             f"number of points (they differ by {m2 - m1})")
+        if abs(m2 - m1) // 2 > n - 9:
+            raise InputError(f"periodic shift {shift}: around an O block the two offsets may differ by at most "
+                             f"{2 * (n - 9)} points here (they differ by {m2 - m1})")
         # The outer line is split at the TE and opposite the LE, the front split moved by (m2 - m1) / 2
         # points so that its lower half, the upper wall, has m2 - m1 more points than its upper half.
         # (Moving the rear split instead, off the TE, folded the tail in every case tried.)
@@ -829,10 +842,15 @@ def _c_type(placed, s, chord, gamma, beta1, beta2, n, n_rest, upstream, downstre
 
     def build(shift, trial_notes):
         m1, m2 = shift
-        if (m1 - m2) % 2 or abs(m1 - m2) // 2 > n - 9 or abs(m2) > n_wake - 2:
+        if abs(m2) > n_wake - 2:
+            raise InputError(f"periodic shift {shift}: the downstream offset {m2} is out of range, |offset| must be "
+                             f"at most {n_wake - 2} around a C block (the wake has {n_wake} points)")
+        if (m1 - m2) % 2:
             raise InputError(f"periodic shift {shift}: around a C block the two offsets must differ by an even "
-                             f"number of points, at most {2 * (n - 9)} here, and the downstream one be at most "
-                             f"{n_wake - 2} (the wake's points)")
+                             f"number of points (they differ by {m1 - m2})")
+        if abs(m1 - m2) // 2 > n - 9:
+            raise InputError(f"periodic shift {shift}: around a C block the two offsets may differ by at most "
+                             f"{2 * (n - 9)} points here (they differ by {m1 - m2})")
         # The H block's walls: the outer line split opposite the LE, moved by (m1 - m2) / 2 points so
         # that the upper branch has m1 - m2 more points, each branch cut short by the downstream shift
         # (the outer line's last points past the H block's oblique outlet are outflow).

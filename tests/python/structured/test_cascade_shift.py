@@ -322,3 +322,33 @@ def test_cli_accepts_signed_and_spaced_shifts(tmp_path):
     assert main(["cascade", "--naca", "6412", "--pitch", "0.8", "--stagger", "30", "--periodic-shift=+4, 3",
                  "-o", str(out)]) == 0
     assert json.loads((tmp_path / "row-report.json").read_text())["periodic_shift"] == [4, 3]
+
+
+@pytest.mark.parametrize("shift,side", [((60, 0), "upstream"), ((-60, 0), "upstream"), ((0, 60), "downstream"),
+                                        ((0, -60), "downstream"), ((70, 48), "upstream"), ((0, 2**70), "downstream")])
+def test_h_shifts_are_bounded_on_both_sides(shift, side):
+    # 161 points, 80 on the blade: the upstream line has 33 points, the downstream one 50.
+    limit = 31 if side == "upstream" else 48
+    with pytest.raises(meshloom.InputError, match=f"{side} offset .* at most {limit}"):
+        cascade_grid("6412", 0.8, periodic_shift=shift, **COMPRESSOR)
+    m1, m2 = shift
+    inside = (int(math.copysign(limit, m1)) if side == "upstream" else 0,
+              int(math.copysign(limit, m2)) if side == "downstream" else 0)
+    try:  # at the limit the offset is accepted (the grid may still fold or turn inside out, named as such)
+        cascade_grid("6412", 0.8, periodic_shift=inside, **COMPRESSOR)
+    except (meshloom.InputError, meshloom.MeshingError) as error:
+        assert "out of range" not in str(error)
+
+
+@pytest.mark.parametrize("topology,shift,message", [
+    ("C", (1000, 1000), "downstream offset 1000 is out of range"),
+    ("O", (1000, 1000), "upstream offset 1000 is out of range"),
+    ("O", (0, 3), "differ by an even number of points \\(they differ by 3\\)"),
+    ("C", (0, 3), "differ by an even number of points \\(they differ by -3\\)"),
+    ("O", (0, 400), "may differ by at most"),
+])
+def test_o_and_c_shift_errors_name_the_failed_condition(topology, shift, message):
+    with pytest.raises(meshloom.InputError, match=message) as error:
+        cascade_grid("6412", 0.8, topology=topology, periodic_shift=shift, **COMPRESSOR)
+    if "even" not in message:
+        assert "even" not in str(error.value)
