@@ -385,7 +385,7 @@ def cascade_grid(blade, pitch: float, *, chord: float = 1.0, stagger: float | No
                               le_ds * chord, te_ds * chord, n_blade)
         shift, (p, placed) = _least_skew(build, _candidates(m1, m2, parity=False), notes)
     else:
-        p, placed = build(shift, notes)
+        p, placed = _explicit_shift(build, shift, notes)
     m1, m2 = shift
     points, i_le, i_te = p.points, p.i_le, p.i_te
     g = StructuredGrid(points, name="passage")
@@ -491,13 +491,41 @@ def _least_skew(build, candidates, notes):
         except (InputError, MeshingError) as failed:
             error = failed
             continue
-        skew = float(np.nanmax(grid_quality(StructuredGrid(result[0].points)).fields["max_angle_deviation_deg"]))
+        skew = _passage_skew(result[0])
         if best is None or skew < best[0]:
             best = (skew, shift, result, trial_notes)
     if best is None:
         raise error
     notes.extend(best[3])
     return best[1], best[2]
+
+
+def _passage_skew(p: _Passage) -> float:
+    """The passage block's largest corner-angle deviation from 90 deg."""
+    return float(np.nanmax(grid_quality(StructuredGrid(p.points)).fields["max_angle_deviation_deg"]))
+
+
+SKEW_WARNING = 80.0  # deg: a worst passage cell beyond this is near degenerate
+
+
+def _explicit_shift(build, shift, notes):
+    """build(shift, notes) for a shift the user gave, with a note when its worst passage cell is
+    worse than the axial matching's (built for the comparison) or beyond SKEW_WARNING: small
+    offsets pair the fine LE spacing a few points apart and squeeze the cells between the two
+    leading edges (NACA 6412 45 -> 15 deg, (1, 1): 89.3 deg against the axial grid's 60.9)."""
+    result = build(shift, notes)
+    if shift == (0, 0):
+        return result
+    skew = _passage_skew(result[0])
+    try:
+        axial = _passage_skew(build((0, 0), [])[0])
+    except (InputError, MeshingError):
+        axial = None
+    if skew > SKEW_WARNING or (axial is not None and skew > axial):
+        than = "" if axial is None else f" (the axial matching's: {axial:.1f} deg)"
+        notes.append(f"periodic shift {tuple(shift)}: the worst passage cell is skewed {skew:.1f} deg{than}; "
+                     "periodic_shift='auto' keeps the shift only where it is no worse")
+    return result
 
 
 def _shift_note(notes: list[str], shift: tuple[int, int]) -> None:
@@ -765,7 +793,7 @@ def _o_type(placed, upper, lower, s, chord, gamma, beta1, beta2, n_rest, upstrea
         m2 -= (m2 - m1) % 2  # the halves differ by an even count
         shift, (p, split) = _least_skew(build, _candidates(m1, m2, parity=True), notes)
     else:
-        p, split = build(shift, notes)
+        p, split = _explicit_shift(build, shift, notes)
     m1, m2 = shift
     points, i_le, i_te, orthogonal = p.points, p.i_le, p.i_te, p.orthogonal
     h = StructuredGrid(points, name="passage")
@@ -869,7 +897,7 @@ def _c_type(placed, s, chord, gamma, beta1, beta2, n, n_rest, upstream, downstre
         m2 += (m1 - m2) % 2  # the branches differ by an even count
         shift, (p, split) = _least_skew(build, _candidates(m1, m2, parity=True), notes)
     else:
-        p, split = build(shift, notes)
+        p, split = _explicit_shift(build, shift, notes)
     m1, m2 = shift
     points, h_le, h_end, orthogonal = p.points, p.i_le, len(p.points) - 1, p.orthogonal
     (up_a, up_b), _, teeth = shifted_pairs(h_le, h_end, h_end, m1, 0)

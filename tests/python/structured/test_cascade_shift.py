@@ -352,3 +352,17 @@ def test_o_and_c_shift_errors_name_the_failed_condition(topology, shift, message
         cascade_grid("6412", 0.8, topology=topology, periodic_shift=shift, **COMPRESSOR)
     if "even" not in message:
         assert "even" not in str(error.value)
+
+
+def test_explicit_shift_worse_than_axial_gets_a_note():
+    axial = cascade_grid("6412", 0.8, periodic_shift="none", **COMPRESSOR)
+    skew = lambda r: float(np.nanmax(grid_quality(r.grid).fields["max_angle_deviation_deg"]))  # noqa: E731
+    for shift in [(1, 1), (12, 6), (0, -40)]:
+        result = cascade_grid("6412", 0.8, periodic_shift=shift, **COMPRESSOR)
+        noted = [n for n in result.notes if "worst passage cell" in n]
+        worse = skew(result) > skew(axial) or skew(result) > 80
+        assert bool(noted) == worse, (shift, skew(result), skew(axial))
+        if noted:
+            assert f"{skew(result):.1f} deg" in noted[0] and f"{skew(axial):.1f} deg" in noted[0]
+    assert not [n for n in axial.notes if "worst passage cell" in n]
+    assert skew(cascade_grid("6412", 0.8, periodic_shift=(1, 1), **COMPRESSOR)) > 80  # the case that prompted it
