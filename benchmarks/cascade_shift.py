@@ -1,6 +1,6 @@
 """Index-shifted periodic matching benchmark: skew and time of cascade passage grids with the
 default periodic_shift="auto" against the axial matching periodic_shift="none" (point i <-> point
-i, the anchor the issue names: the old grid, measured side by side in the same run), for the H, O
+i, the anchor the issue names: the axial grid, measured side by side in the same run), for the H, O
 and C topologies (161 x 49 points, first cell 1e-3 chords) on NACA 6412 / 0012 rows: a compressor
 row (pitch 0.8, inlet 45 -> outlet 15 deg), staggers 30, 45, -40 and 60 deg (extensions along the
 stagger) and two turbine-like rows (20 -> -60 deg; 0 -> -65 deg at stagger -35). Figures: the

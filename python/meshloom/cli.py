@@ -477,7 +477,9 @@ def build_parser() -> argparse.ArgumentParser:
                      help="axial length of the outflow extension behind the trailing edge, chords [1.5]")
     p.add_argument("--ni", type=int, default=161, help="points from inlet to outlet [161]")
     p.add_argument("--nj", type=int, default=49, help="points across the passage, blade to blade [49]")
-    p.add_argument("--blade-points", type=int, help="of the ni points, those on each blade surface [ni / 2]")
+    p.add_argument("--blade-points", type=int, help="of the ni points, those on the suction side of blade 0 "
+                                                         "(the H passage's pressure side gets M2 - M1 more with a "
+                                                         "periodic shift M1,M2, auto's included) [ni / 2]")
     p.add_argument("--first-cell", type=float, default=1e-3, help="first-cell height at the blade walls, chords [1e-3]")
     p.add_argument("--topology", default="H", choices=["H", "O", "C"],
                    help="H: one block between the blades (default); O: an O block around the blade (lines leave "
@@ -494,7 +496,7 @@ def build_parser() -> argparse.ArgumentParser:
                         "(less skew; the inlet and outlet become saw-toothed, their parts along the periodic lines "
                         "inflow/outflow). auto: offsets per extension from the flow angle, pitch and spacing, kept "
                         "only where the worst passage cell is no worse than with none; none: i <-> i (axial inlet "
-                        "and outlet, the old matching); M: both extensions; M1,M2: upstream, downstream (O and C "
+                        "and outlet, axial matching); M: both extensions; M1,M2: upstream, downstream (O and C "
                         "topologies: M2 - M1 even) [auto]")
     p.add_argument("-o", "--output", required=True, help="grid file to write")
     p.add_argument("--format", default="plot3d-ascii", choices=["plot3d-ascii", "plot3d", "cgns", "su2"],

@@ -17,11 +17,14 @@ H-grid (lecture 3.1, two periodic cuts): one block between blade 0 and blade 1 =
 The j = 0 line runs from the inlet along the lower periodic line to blade 0's leading edge, over
 its upper (suction) surface to the trailing edge and along the periodic line to the outlet; the
 j = nj - 1 line is the same periodic line translated by one pitch, with the lower (pressure)
-surface of blade 1 between its leading and trailing edges. i runs from the inlet (x = x_le -
-upstream * chord) to the outlet (x = x_te + downstream * chord). The periodic parts of the two
-lines are point for point one pitch apart; the interior is transfinite interpolation with Hermite
-blending, so that grid lines leave the blade surfaces orthogonally with the requested first-cell height (except near the edges, see ``cascade_grid``). Lengths are in
-chords unless a chord is given. Pieces of the block are cut at the leading and trailing edges by
+surface of blade 1 between its leading and trailing edges. i runs from the inlet to the outlet;
+with axial matching (periodic_shift="none") the j = 0 and j = nj - 1 lines start at x = x_le -
+upstream * chord and end at x = x_te + downstream * chord, with the default shifted matching one
+line starts m1 points further upstream (along the inlet angle) and one ends |m2| points further
+downstream (see below). The periodic parts of the two lines are point for point one pitch apart;
+the interior is transfinite interpolation with Hermite blending, so that grid lines leave the
+blade surfaces orthogonally with the requested first-cell height (except near the edges, see
+``cascade_grid``). Lengths are in chords unless a chord is given. Pieces of the block are cut at the leading and trailing edges by
 i-lines that leave the edges along the bisector of the corner there: an H-grid's cells at the
 edges are skewed by half that corner angle at least, the price of the topology.
 
@@ -280,8 +283,10 @@ def cascade_grid(blade, pitch: float, *, chord: float = 1.0, stagger: float | No
     chord: the blade's chord in grid units; every other length is in chords.
     stagger / inlet_angle / outlet_angle: degrees from the axial direction x (see the module
         documentation): a stagger, both flow angles (stagger = their mean), or all three.
-    ni: points from inlet to outlet; blade_points of them on each blade surface (default ni // 2),
-        the rest upstream and downstream in proportion to their lengths.
+    ni: points from inlet to outlet; blade_points of them (default ni // 2) on blade 0's suction
+        side, the j = 0 wall (and on each side of an O or C block's blade), the rest upstream and
+        downstream in proportion to their lengths. With a periodic shift (m1, m2) the H passage's
+        pressure side (blade 1, the j = nj - 1 wall) has blade_points + m2 - m1 points.
     nj: points across the passage, from blade 0's suction side to blade 1's pressure side.
     first_cell: wall distance of the first grid line off the blade surfaces (chords).
     upstream / downstream: axial length of the inflow and outflow extensions (chords).
@@ -306,7 +311,10 @@ def cascade_grid(blade, pitch: float, *, chord: float = 1.0, stagger: float | No
         the other's end are inflow / outflow); the shifted grid is kept only if its worst passage
         cell is no worse than the axial grid's, else the axial one. "none": i <-> i (axial inlet and
         outlet, cells skewed by the flow angle). An integer m for both extensions, or a pair (m1, m2)
-        for the upstream and downstream ones (O and C types: m2 - m1 even).
+        for the upstream and downstream ones (O and C types: m2 - m1 even; each |m| at most its
+        extension's points - 2, InputError naming the limit); an explicit shift whose worst passage
+        cell is worse than the axial grid's (or beyond 80 deg) gets a note. Every block of the
+        result, "auto" or not, has positive Jacobians at every cell corner.
     Raises InputError for impossible input (naming it) and MeshingError if the grid would fold.
     """
     topology = str(topology).upper()

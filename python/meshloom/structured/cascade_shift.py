@@ -36,7 +36,7 @@ __all__ = ["resolve_shift", "deviations", "best_shift", "shifted_pairs"]
 
 def resolve_shift(value) -> str | tuple[int, int]:
     """``periodic_shift`` as "auto" or an (upstream, downstream) pair of index offsets: "auto",
-    "none" (0, 0: the old axial matching), an integer for both ends or a pair of integers."""
+    "none" (0, 0: axial matching, point i <-> point i), an integer for both ends or a pair of integers."""
     if isinstance(value, str):
         word = value.strip().lower()
         if word in ("auto", "none"):
