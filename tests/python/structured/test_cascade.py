@@ -84,6 +84,50 @@ def test_blade_surfaces_are_reproduced(compressor_axial):
     assert np.dot(g[mid, 0] - le, normal) > 0 and np.dot(g[mid, -1] - [0, 0.8] - le, normal) < 0
 
 
+def _gap_to_section(points, stagger):
+    """Largest distance of points to the NACA 6412 contour turned by ``stagger`` about its LE."""
+    foil = naca("6412", n=4001)
+    placed = place_blade(foil.points, foil.leading_edge, foil.trailing_edge, 1.0, stagger)
+    a, d = placed[:-1], np.diff(placed, axis=0)
+    t = np.clip(np.einsum("pkc,kc->pk", points[:, None] - a[None], d) / np.einsum("kc,kc->k", d, d), 0, 1)
+    return np.linalg.norm(points[:, None] - (a[None] + t[..., None] * d[None]), axis=-1).min(axis=1).max()
+
+
+def test_shifted_default_walls_lie_on_the_section(compressor):
+    # Shifted, blade 1's pressure side is redistributed with m2 - m1 more points: both walls on the section.
+    g = compressor.grid.points
+    m1, m2 = compressor.shift
+    assert m1 and m2  # the default shifts this row
+    (_, (i0, i1)), (_, (j0, j1)) = compressor.walls
+    assert (j0 - i0, j1 - i1) == (m1, m2) and (j1 - j0) - (i1 - i0) == m2 - m1
+    assert _gap_to_section(g[i0:i1 + 1, 0], 30.0) < 1e-6
+    assert _gap_to_section(g[j0:j1 + 1, -1] - [0.0, 0.8], 30.0) < 1e-6
+    np.testing.assert_allclose(g[i0, 0], [0, 0], atol=1e-12)
+    np.testing.assert_allclose(g[j0, -1], [0, 0.8], atol=1e-12)  # blade 1's LE, m1 points later
+
+
+def test_shifted_default_periodic_lines_are_one_pitch_apart_with_the_offsets(compressor):
+    g = compressor.grid.points
+    m1, m2 = compressor.shift
+    ni = g.shape[0]
+    (_, (i0, i1)), (_, (j0, j1)) = compressor.walls
+    for c, m, angle in zip(compressor.multiblock.connections, (m1, m2), (45, 15)):
+        (a0, a1), (b0, b1) = c.range_a, c.range_b
+        assert (b0 - a0, b1 - a1) == (m, m)
+        lower, upper = g[a0:a1 + 1, 0], g[b0:b1 + 1, -1]
+        np.testing.assert_allclose(upper - lower, np.broadcast_to([0.0, 0.8], lower.shape), rtol=0, atol=1e-15)
+        d = lower[-1] - lower[0]  # straight along the flow angle
+        assert np.degrees(np.arctan2(d[1], d[0])) == pytest.approx(angle, abs=1e-9)
+    # Periodic parts, walls and the saw teeth make up the j faces: the lower line's periodic
+    # parts end at the walls, the upper line's run m1 points past the inlet (and m2 short of the outlet).
+    (u0, u1), (d0, d1) = (c.range_a for c in compressor.multiblock.connections)
+    assert (u0, u1, d0, d1) == (0, i0, i1, ni - 1 - m2)
+    (v0, v1), (e0, e1) = (c.range_b for c in compressor.multiblock.connections)
+    assert (v0, v1, e0, e1) == (m1, j0, j1, ni - 1)
+    np.testing.assert_allclose(g[0, 0, 0], -1.0, atol=1e-12)  # the lower line starts one chord upstream
+    assert g[0, -1, 0] < -1.0                                   # the upper one further upstream
+
+
 def test_walls_are_orthogonal_with_the_requested_first_cell_where_hermite_is_used(compressor):
     r = compressor.report()
     assert r["orthogonal_part_i"] is not None

@@ -70,19 +70,24 @@ def test_extension_skew_drops_below_the_measured_figures(rows):
     assert turbine["max_skew_deg_outflow"] < 50 < turbine_old["max_skew_deg_outflow"]
 
 
-@pytest.mark.parametrize("code,pitch,angles", CASES)
-def test_auto_never_makes_the_worst_passage_cell_worse(code, pitch, angles):
-    for topology in ("H", "O", "C"):
-        try:
-            old = cascade_grid(code, pitch, topology=topology, periodic_shift="none", **angles)
-        except meshloom.MeshingError:
-            continue  # the axial grid folds; auto may or may not find a shifted one that does not
-        new = cascade_grid(code, pitch, topology=topology, **angles)
-        passage = 0 if topology == "H" else 1
-        skew = [np.nanmax(grid_quality(g.multiblock.blocks[passage]).fields["max_angle_deviation_deg"])
-                for g in (new, old)]
-        assert skew[0] <= skew[1] + 1e-9, (topology, new.shift)
-        assert new.report()["folded_cells"] == 0
+# Staggered H rows where the shifted matching must win: (case, expected sign of the shifts).
+STAGGERED_H = [(("6412", 0.8, COMPRESSOR), 1), (("6412", 1.0, dict(stagger=30)), 1),
+               (("0012", 0.9, dict(stagger=-40)), -1)]
+
+
+@pytest.mark.parametrize("case,sign", STAGGERED_H)
+def test_auto_shifts_staggered_h_rows_and_beats_axial_in_the_extensions(case, sign):
+    code, pitch, angles = case
+    new = cascade_grid(code, pitch, **angles)
+    old = cascade_grid(code, pitch, periodic_shift="none", **angles)
+    assert new.shift != (0, 0) and all(sign * m > 0 for m in new.shift), new.shift
+    r, r_old = new.report(), old.report()
+    assert r["max_skew_deg_inflow"] < r_old["max_skew_deg_inflow"]
+    assert r["max_skew_deg_outflow"] < r_old["max_skew_deg_outflow"]
+    assert r["median_skew_deg"] < r_old["median_skew_deg"]
+    # The shifted grid was chosen, so its worst passage cell is no worse than the axial one's.
+    skew = [np.nanmax(grid_quality(g.grid).fields["max_angle_deviation_deg"]) for g in (new, old)]
+    assert skew[0] <= skew[1] and r["folded_cells"] == 0
 
 
 @pytest.mark.parametrize("case", SHIFTED)
@@ -171,8 +176,11 @@ def test_cgns_round_trip_passes_cgnscheck(rows, case, tmp_path, cgnscheck):
                                    (x.block_b, x.face_b, x.ranges(blocks)[1])}
         assert sides(r, back.blocks) == sides(c, result.multiblock.blocks)
         assert back.mismatch(r) <= 1e-12
-    assert sorted((p.block, p.face, p.kind) for p in back.boundaries) == \
-        sorted((p.block, p.face, p.kind) for p in result.multiblock.boundaries)
+    def patches(multi):  # whole-face patches as their full point range
+        return sorted((p.block, p.face, p.kind, p.range or (0, face_points(multi.blocks[p.block], p.face).shape[0] - 1))
+                      for p in multi.boundaries)
+
+    assert patches(back) == patches(result.multiblock)
     cgnscheck(path)
 
 
