@@ -590,6 +590,10 @@ def _passage_block(upper, lower, s, chord, gamma, beta1, beta2, n_rest, upstream
     _check_shift_range(shift, n_up, None if to_outlet else n_down)
     # Periodic lines: upstream from the LE along the inlet angle, downstream from the TE along the outlet angle.
     up = _upstream_line(le, beta1, upstream * chord, le_ds, n_up, m1 != 0)
+    jump = float(np.linalg.norm(up[-1] - up[-2])) / le_ds
+    if jump > 1.2:  # see _upstream_line: grading it from le_ds squeezed the cells between the two LEs
+        notes.append(f"the upstream periodic lines' spacing next to the leading edge is {jump:.2g} times the blade's "
+                     "there (a shifted upstream pair); periodic_shift='none' or an upstream offset of 0 avoids it")
     down = _extension(te, beta2, downstream * chord, te_ds, n_down) if n_down else te[None]
     down_top = down
     if n_down and not np.array_equal(lower[-1], te):
@@ -719,7 +723,11 @@ def _upstream_line(le: np.ndarray, beta1: float, length_x: float, le_ds: float, 
     spacing instead of the blade's LE spacing: a constant index offset pairs points a fixed number
     of places apart, so the lines across the passage are normal only where m spacings make
     s sin(beta); the blade's fine LE spacing on the periodic line would leave the lines next to
-    the LE (between the two blades' leading edges) nearly tangential and squeezed."""
+    the LE (between the two blades' leading edges) nearly tangential and squeezed. The price is a
+    spacing jump at the LE along i (4.4 times the blade's for NACA 6412 45 -> 15 deg, noted in
+    the grid's notes): graded from the blade's spacing by at most 1.2 per point instead, the
+    cells between the leading edges reached 67 deg (auto then kept the axial grid, 60.9) and
+    offsets of 2-4 folded there."""
     first = 0.5 * length_x / math.cos(math.radians(beta1)) / (n_up - 1) if shifted else le_ds
     return _extension(le, beta1, -length_x, first, n_up)[::-1]
 

@@ -374,3 +374,17 @@ def test_explicit_shift_worse_than_axial_gets_a_note():
             assert f"{skew(result):.1f} deg" in noted[0] and f"{skew(axial):.1f} deg" in noted[0]
     assert not [n for n in axial.notes if "worst passage cell" in n]
     assert skew(cascade_grid("6412", 0.8, periodic_shift=(1, 1), **COMPRESSOR)) > 80  # the case that prompted it
+
+
+def test_spacing_jump_at_the_leading_edge_is_noted(rows):
+    for key in (("H", "auto"), ("H", "none")):
+        result = rows[key]
+        g = result.grid.points
+        noted = [n for n in result.notes if "spacing next to the leading edge" in n]
+        (_, (i0, _)), (_, (j0, _)) = result.walls
+        for line, i in ((g[:, 0], i0), (g[:, -1], j0)):
+            d = np.linalg.norm(np.diff(line, axis=0), axis=1)
+            jump = d[i - 1] / d[i]  # the periodic line's last spacing against the blade's first
+            assert bool(noted) == (jump > 1.2), (key, jump)
+            if noted:
+                assert f"{jump:.2g} times" in noted[0]
