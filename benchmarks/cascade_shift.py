@@ -8,7 +8,9 @@ largest cell skew (largest corner-angle deviation from 90 deg) in the inflow and
 extension of the passage block, over the passage block and over the whole grid, the median skew,
 folded cells and the periodic mismatch. Each grid is timed (best of 3, the whole call; auto builds
 up to three candidate passage blocks); times on a shared machine are noisy, read the ratio. A
-case whose axial grid folds (MeshingError) is listed as such."""
+case whose grid folds (MeshingError: any cell with a non-positive corner Jacobian, in any block)
+is listed as such. The C-type rows are repeated with a C block 0.05 chords thick (default 0.1):
+at steep outlet angles the thicker block's cells at its ends on the outlet plane are darts."""
 from __future__ import annotations
 
 import numpy as np
@@ -27,9 +29,9 @@ CASES = [("6412", 0.8, dict(inlet_angle=45, outlet_angle=15), "6412 p0.8 45->15"
          ("6412", 0.9, dict(inlet_angle=0, outlet_angle=-65, stagger=-35), "6412 p0.9 0->-65 st -35")]
 
 
-def _row(code, pitch, angles, topology, shift):
+def _row(code, pitch, angles, topology, shift, thickness=0.1):
     t, g = best_of(lambda: cascade_grid(code, pitch, topology=topology, periodic_shift=shift, ni=161, nj=49,
-                                        first_cell=1e-3, **angles))
+                                        first_cell=1e-3, o_thickness=thickness, **angles))
     r = g.report()
     passage = g.multiblock.blocks[0 if topology == "H" else 1]
     r["passage_skew"] = float(np.nanmax(grid_quality(passage).fields["max_angle_deviation_deg"]))
@@ -41,12 +43,14 @@ def run() -> list[str]:
              "max skew inflow [deg] | max skew outflow [deg] | max skew passage block [deg] | max skew grid [deg] | "
              "median skew [deg] | periodic mismatch |",
              "|---|---|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|"]
-    for topology in ("H", "O", "C"):
+    for topology, thickness in (("H", 0.1), ("O", 0.1), ("C", 0.1), ("C", 0.05)):
         for code, pitch, angles, label in CASES:
             anchor = None
+            if thickness != 0.1:
+                label += f", C block {thickness:g}"
             for shift in ("none", "auto"):
                 try:
-                    t, r = _row(code, pitch, angles, topology, shift)
+                    t, r = _row(code, pitch, angles, topology, shift, thickness)
                 except MeshingError:
                     lines.append(f"| {label} | {topology} | {shift} | - | - | - | folds (MeshingError) | "
                                  "- | - | - | - | - | - |")
