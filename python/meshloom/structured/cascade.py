@@ -24,9 +24,10 @@ line starts m1 points further upstream (along the inlet angle) and one ends |m2|
 downstream (see below). The periodic parts of the two lines are point for point one pitch apart;
 the interior is transfinite interpolation with Hermite blending, so that grid lines leave the
 blade surfaces orthogonally with the requested first-cell height (except near the edges, see
-``cascade_grid``). Lengths are in chords unless a chord is given. Pieces of the block are cut at the leading and trailing edges by
-i-lines that leave the edges along the bisector of the corner there: an H-grid's cells at the
-edges are skewed by half that corner angle at least, the price of the topology.
+``cascade_grid``). Lengths are in chords unless a chord is given. Pieces of the block are cut at
+the leading and trailing edges by i-lines that leave the edges along the bisector of the corner
+there: an H-grid's cells at the edges are skewed by half that corner angle at least, the price of
+the topology.
 
 O-type (``_o_type``): an O block around the blade, marched by the hyperbolic solver a short
 distance from the wall (lines orthogonal to the blade, the first cell exact), inside an H block

@@ -20,7 +20,9 @@ them run from one blade's nose to the periodic line just ahead of the next blade
 builds them along the corners' bisectors). Where the edges are clustered (fine LE spacing, the
 round front of an O or C block) these lines can be worse than the unshifted ones, so cascade.py
 builds the passage with the offsets, with half and with none of the upstream one, and unshifted,
-and keeps the one whose worst cell is least skewed: "auto" never makes the worst cell worse.
+and keeps the one whose worst cell is least skewed, among those with no cell whose Jacobian is
+non-positive at a corner (a dart passes a sign test of the diagonals): "auto" never makes the
+worst cell worse. The index offsets are bounded by the extensions' points (|m| <= n - 2).
 """
 from __future__ import annotations
 
