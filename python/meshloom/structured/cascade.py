@@ -17,13 +17,17 @@ H-grid (lecture 3.1, two periodic cuts): one block between blade 0 and blade 1 =
 The j = 0 line runs from the inlet along the lower periodic line to blade 0's leading edge, over
 its upper (suction) surface to the trailing edge and along the periodic line to the outlet; the
 j = nj - 1 line is the same periodic line translated by one pitch, with the lower (pressure)
-surface of blade 1 between its leading and trailing edges. i runs from the inlet (x = x_le -
-upstream * chord) to the outlet (x = x_te + downstream * chord). The periodic parts of the two
-lines are point for point one pitch apart; the interior is transfinite interpolation with Hermite
-blending, so that grid lines leave the blade surfaces orthogonally with the requested first-cell height (except near the edges, see ``cascade_grid``). Lengths are in
-chords unless a chord is given. Pieces of the block are cut at the leading and trailing edges by
-i-lines that leave the edges along the bisector of the corner there: an H-grid's cells at the
-edges are skewed by half that corner angle at least, the price of the topology.
+surface of blade 1 between its leading and trailing edges. i runs from the inlet to the outlet;
+with axial matching (periodic_shift="none") the j = 0 and j = nj - 1 lines start at x = x_le -
+upstream * chord and end at x = x_te + downstream * chord, with the default shifted matching one
+line starts m1 points further upstream (along the inlet angle) and one ends |m2| points further
+downstream (see below). The periodic parts of the two lines are point for point one pitch apart;
+the interior is transfinite interpolation with Hermite blending, so that grid lines leave the
+blade surfaces orthogonally with the requested first-cell height (except near the edges, see
+``cascade_grid``). Lengths are in chords unless a chord is given. Pieces of the block are cut at
+the leading and trailing edges by i-lines that leave the edges along the bisector of the corner
+there: an H-grid's cells at the edges are skewed by half that corner angle at least, the price of
+the topology.
 
 O-type (``_o_type``): an O block around the blade, marched by the hyperbolic solver a short
 distance from the wall (lines orthogonal to the blade, the first cell exact), inside an H block
@@ -89,12 +93,13 @@ class CascadeGrid:
     topology: str
     first_cell: float               # requested, in chords
     walls: list[tuple[str, tuple[int, int]]]   # (face, inclusive i-range) of the blade surfaces
-    orthogonal_range: tuple[int, int] | None   # i-range with Hermite (orthogonal) blending at the walls
+    orthogonal_range: tuple[int, int] | None   # i-range with Hermite (orthogonal) blending at both walls
     seconds: float
     notes: list[str] = field(default_factory=list)
     base: np.ndarray | None = None  # a blunt TE's base as placed: (m, 2) from blade[-1] to blade[0]
     shift: tuple[int, int] = (0, 0)  # index offsets of the upstream and downstream periodic pairs
     extensions: tuple = ()  # (block, (first, last cell row i)) of the inflow and the outflow extension
+    orthogonal_ranges: tuple = ()  # each wall's i-range with Hermite blending (as ``walls``; shifted they differ)
 
     @property
     def grid(self) -> StructuredGrid:
@@ -122,15 +127,16 @@ class CascadeGrid:
         qualities = [grid_quality(b) for b in self.multiblock.blocks]
         skew = np.concatenate([q.fields["max_angle_deviation_deg"].ravel() for q in qualities])
         angles, heights, hermite = [], [], []
-        for face, (i0, i1) in self.walls:
+        ranges = self.orthogonal_ranges or [self.orthogonal_range] * len(self.walls)
+        for (face, (i0, i1)), part in zip(self.walls, ranges):
             wall, first = (p[:, 0], p[:, 1]) if face == "jmin" else (p[:, -1], p[:, -2])
             tangent = np.gradient(wall, axis=0)[i0 + 1:i1]  # leading and trailing edges left out: corners
             off = (first - wall)[i0 + 1:i1]
             cross = tangent[:, 0] * off[:, 1] - tangent[:, 1] * off[:, 0]
             angles.append(np.degrees(np.arctan2(np.abs(np.einsum("ij,ij->i", tangent, off)), np.abs(cross))))
             heights.append(np.abs(cross) / np.linalg.norm(tangent, axis=1))
-            if self.orthogonal_range:
-                a, b = self.orthogonal_range
+            if part:
+                a, b = part
                 hermite.append(angles[-1][a - i0:b - i0 - 1])  # strictly inside: the ends are cut lines
         angle, height = np.concatenate(angles), np.concatenate(heights) / self.chord
         spacing = np.linalg.norm(np.diff(p, axis=1), axis=-1)
@@ -140,7 +146,9 @@ class CascadeGrid:
             "topology": self.topology, "points": [list(b.index_shape) for b in self.multiblock.blocks],
             "seconds": self.seconds, "chord": self.chord, "pitch_chords": self.pitch / self.chord,
             "stagger_deg": self.stagger, "inlet_angle_deg": self.inlet_angle, "outlet_angle_deg": self.outlet_angle,
-            "folded_cells": int(sum(q.folded for q in qualities)),
+            # Any non-positive corner Jacobian: a dart-shaped cell is as unusable as a folded one.
+            "folded_cells": int(sum(np.count_nonzero((q.fields["min_corner_jacobian"] <= 0) |
+                                                     (q.fields["jacobian"] <= 0)) for q in qualities)),
             "min_cell_area": float(min(np.min(q.fields["jacobian"]) for q in qualities)),
             "max_skew_deg": float(np.nanmax(skew)), "median_skew_deg": float(np.nanmedian(skew)),
             "max_normal_growth": float(growth.max()), "median_normal_growth": float(np.median(growth.max(axis=1))),
@@ -148,6 +156,7 @@ class CascadeGrid:
             "wall_orthogonality_max_deviation_deg_orthogonal_part":
                 float(np.concatenate(hermite).max()) if hermite else None,
             "orthogonal_part_i": list(self.orthogonal_range) if self.orthogonal_range else None,
+            "orthogonal_part_i_by_wall": [list(r) for r in self.orthogonal_ranges] or None,
             "first_cell_requested": self.first_cell,
             "first_cell_min": float(height.min()), "first_cell_max": float(height.max()),
             "periodic_max_mismatch": max((self.multiblock.mismatch(c) for c in periodic), default=0.0),
@@ -253,10 +262,8 @@ def _outlet_lines(a: np.ndarray, b: np.ndarray, angle: float, downstream: float,
 
 def _checked_base_block(base: np.ndarray, lower: np.ndarray, upper: np.ndarray) -> StructuredGrid:
     block = StructuredGrid(base_block(base, lower, upper), name="base")
-    count, where = _folds(block.points)
-    if count:
-        raise MeshingError(f"the base block behind the blunt trailing edge folds at cell {where}: the outlet "
-                           "angle runs too close to the base's direction")
+    _check_unfolded(block.points, "base block behind the blunt trailing edge",
+                    "the outlet angle runs too close to the base's direction")
     return block
 
 
@@ -277,8 +284,10 @@ def cascade_grid(blade, pitch: float, *, chord: float = 1.0, stagger: float | No
     chord: the blade's chord in grid units; every other length is in chords.
     stagger / inlet_angle / outlet_angle: degrees from the axial direction x (see the module
         documentation): a stagger, both flow angles (stagger = their mean), or all three.
-    ni: points from inlet to outlet; blade_points of them on each blade surface (default ni // 2),
-        the rest upstream and downstream in proportion to their lengths.
+    ni: points from inlet to outlet; blade_points of them (default ni // 2) on blade 0's suction
+        side, the j = 0 wall (and on each side of an O or C block's blade), the rest upstream and
+        downstream in proportion to their lengths. With a periodic shift (m1, m2) the H passage's
+        pressure side (blade 1, the j = nj - 1 wall) has blade_points + m2 - m1 points.
     nj: points across the passage, from blade 0's suction side to blade 1's pressure side.
     first_cell: wall distance of the first grid line off the blade surfaces (chords).
     upstream / downstream: axial length of the inflow and outflow extensions (chords).
@@ -288,6 +297,9 @@ def cascade_grid(blade, pitch: float, *, chord: float = 1.0, stagger: float | No
     orthogonal: Hermite blending at the blade surfaces, except within ``nose`` chords (arc length)
         of the leading and trailing edges: grid lines leave the walls orthogonally with the exact
         first cell there; False gives linear TFI everywhere (first cell from the inlet clustering).
+        Each wall's part starts at its own nose (shifted, the two walls' noses are at different
+        i; report()["orthogonal_part_i_by_wall"]); where that folds, both walls have the part
+        clear of both noses (report()["orthogonal_part_i"], with a note).
     topology: "H" (one block, the blades' surfaces on its j = 0 and j = nj - 1 lines; a base block
         behind a blunt TE), "C" (a C block around the blade and its wake, see ``_c_type``) or "O" (an
         O block of ``o_layers`` points (default nj // 2) and ``o_thickness`` chords around the blade,
@@ -300,7 +312,10 @@ def cascade_grid(blade, pitch: float, *, chord: float = 1.0, stagger: float | No
         the other's end are inflow / outflow); the shifted grid is kept only if its worst passage
         cell is no worse than the axial grid's, else the axial one. "none": i <-> i (axial inlet and
         outlet, cells skewed by the flow angle). An integer m for both extensions, or a pair (m1, m2)
-        for the upstream and downstream ones (O and C types: m2 - m1 even).
+        for the upstream and downstream ones (O and C types: m2 - m1 even; each |m| at most its
+        extension's points - 2, InputError naming the limit); an explicit shift whose worst passage
+        cell is worse than the axial grid's (or beyond 80 deg) gets a note. Every block of the
+        result, "auto" or not, has positive Jacobians at every cell corner.
     Raises InputError for impossible input (naming it) and MeshingError if the grid would fold.
     """
     topology = str(topology).upper()
@@ -357,6 +372,7 @@ def cascade_grid(blade, pitch: float, *, chord: float = 1.0, stagger: float | No
 
     def build(shift, trial_notes):
         m1, m2 = shift
+        _check_shift_range(shift, *_extension_counts(n_rest, upstream, downstream, False))  # before the counts
         walls = lower, placed
         if m2 != m1:  # blade 1's pressure side gets m2 - m1 more points than blade 0's suction side
             n_top = n_blade + m2 - m1
@@ -366,16 +382,19 @@ def cascade_grid(blade, pitch: float, *, chord: float = 1.0, stagger: float | No
             other = redistribute(section, 2 * n_top - 1, le_ds, te_ds, n_base)
             top = place_blade(other.points, other.leading_edge, other.trailing_edge, chord, gamma)[n_top - 1:]
             walls = top, np.vstack([placed[:n_blade], top[1:]])
-        return _passage_block(upper, walls[0], s, chord, gamma, beta1, beta2, n_rest, upstream, downstream,
-                              le_ds * chord, te_ds * chord, nj, first_cell * chord, nose, orthogonal, progress,
-                              trial_notes, shift=shift), walls[1]
+        passage = _passage_block(upper, walls[0], s, chord, gamma, beta1, beta2, n_rest, upstream, downstream,
+                                 le_ds * chord, te_ds * chord, nj, first_cell * chord, nose, orthogonal, progress,
+                                 trial_notes, shift=shift)
+        if base is not None:  # the base block's lines depend on the shift: a candidate that folds it is rejected
+            _checked_base_block(base, passage.down_lines[1], passage.down_lines[0])
+        return passage, walls[1]
 
     if shift == "auto":
         m1, m2 = _auto_shifts(upper[0], upper[-1], s, chord, beta1, beta2, n_rest, upstream, downstream,
                               le_ds * chord, te_ds * chord, n_blade)
         shift, (p, placed) = _least_skew(build, _candidates(m1, m2, parity=False), notes)
     else:
-        p, placed = build(shift, notes)
+        p, placed = _explicit_shift(build, shift, notes)
     m1, m2 = shift
     points, i_le, i_te = p.points, p.i_le, p.i_te
     g = StructuredGrid(points, name="passage")
@@ -422,8 +441,8 @@ def cascade_grid(blade, pitch: float, *, chord: float = 1.0, stagger: float | No
     seconds = time.perf_counter() - start
     walls = [("jmin", (i_le, i_te)), ("jmax", (p.j_le, p.j_te))]
     return CascadeGrid(multi, placed, chord, s, gamma, beta1, beta2, topology, first_cell, walls,
-                       (p.i_nose, p.i_tail) if p.orthogonal else None, seconds, notes, base, shift,
-                       _extension_rows(0, p, ni))
+                       _both(p.hermite) if p.orthogonal else None, seconds, notes, base, shift,
+                       _extension_rows(0, p, ni), p.hermite)
 
 
 def _auto_shifts(le, te, s, chord, beta1, beta2, n_rest, upstream, downstream, le_ds, te_ds, n_blade,
@@ -440,6 +459,11 @@ def _auto_shifts(le, te, s, chord, beta1, beta2, n_rest, upstream, downstream, l
     m2 = best_shift(down_line, s, beta2, len(down_line) - 2, blade_at_start=True)
     room = n_blade // 2
     return m1, min(max(m2, m1 - room), m1 + room)
+
+
+def _both(ranges: tuple) -> tuple[int, int]:
+    """The i-range that every wall's range covers."""
+    return max(a for a, _ in ranges), min(b for _, b in ranges)
 
 
 def _extension_rows(block: int, p: _Passage, ni: int) -> tuple:
@@ -462,10 +486,12 @@ def _least_skew(build, candidates, notes):
     """(shift, build's result) of the candidate shift whose passage block has the least largest
     skew (the first of equals). The offsets from the flow angle and spacing give the least skew in
     the extensions, but at the blade's edges the lines between the two walls' corners may be worse
-    than unshifted ones (a fine LE spacing, a round O block's front): the old matching (the last
-    candidate) is always tried, so "auto" never makes the worst cell worse. ``build(shift, notes)``
-    returns a tuple whose first item is the _Passage; if every candidate fails, the last one's
-    error is raised (the unshifted grid's, as without a shift)."""
+    than unshifted ones (a fine LE spacing, a round O block's front): the axial matching (the last
+    candidate) is always tried, so "auto" never makes the worst cell worse. A candidate whose
+    blocks have a cell with a non-positive corner Jacobian is rejected (build raises MeshingError,
+    see _check_unfolded). ``build(shift, notes)`` returns a tuple whose first item is the _Passage;
+    if every candidate fails, the last one's error is raised (the axial grid's, naming the block,
+    the cell and its position)."""
     best, error = None, None
     for shift in dict.fromkeys(candidates):
         trial_notes: list[str] = []
@@ -474,13 +500,41 @@ def _least_skew(build, candidates, notes):
         except (InputError, MeshingError) as failed:
             error = failed
             continue
-        skew = float(np.nanmax(grid_quality(StructuredGrid(result[0].points)).fields["max_angle_deviation_deg"]))
+        skew = _passage_skew(result[0])
         if best is None or skew < best[0]:
             best = (skew, shift, result, trial_notes)
     if best is None:
         raise error
     notes.extend(best[3])
     return best[1], best[2]
+
+
+def _passage_skew(p: _Passage) -> float:
+    """The passage block's largest corner-angle deviation from 90 deg."""
+    return float(np.nanmax(grid_quality(StructuredGrid(p.points)).fields["max_angle_deviation_deg"]))
+
+
+SKEW_WARNING = 80.0  # deg: a worst passage cell beyond this is near degenerate
+
+
+def _explicit_shift(build, shift, notes):
+    """build(shift, notes) for a shift the user gave, with a note when its worst passage cell is
+    worse than the axial matching's (built for the comparison) or beyond SKEW_WARNING: small
+    offsets pair the fine LE spacing a few points apart and squeeze the cells between the two
+    leading edges (NACA 6412 45 -> 15 deg, (1, 1): 89.3 deg against the axial grid's 60.9)."""
+    result = build(shift, notes)
+    if shift == (0, 0):
+        return result
+    skew = _passage_skew(result[0])
+    try:
+        axial = _passage_skew(build((0, 0), [])[0])
+    except (InputError, MeshingError):
+        axial = None
+    if skew > SKEW_WARNING or (axial is not None and skew > axial):
+        than = "" if axial is None else f" (the axial matching's: {axial:.1f} deg)"
+        notes.append(f"periodic shift {tuple(shift)}: the worst passage cell is skewed {skew:.1f} deg{than}; "
+                     "periodic_shift='auto' keeps the shift only where it is no worse")
+    return result
 
 
 def _shift_note(notes: list[str], shift: tuple[int, int]) -> None:
@@ -492,15 +546,15 @@ def _shift_note(notes: list[str], shift: tuple[int, int]) -> None:
 @dataclass
 class _Passage:
     """The H block of a passage and where its parts are: the j = 0 line has the LE at i_le and the
-    TE at i_te, the j = nj - 1 line at j_le = i_le + m1 and j_te = i_te + m2 (m1, m2 the shifts)."""
+    TE at i_te, the j = nj - 1 line at j_le = i_le + m1 and j_te = i_te + m2 (m1, m2 the shifts).
+    ``hermite``: where each wall's grid lines leave it orthogonally (when ``orthogonal``)."""
 
     points: np.ndarray
     i_le: int
     i_te: int
     j_le: int
     j_te: int
-    i_nose: int
-    i_tail: int
+    hermite: tuple  # each wall's (first, last) i with Hermite blending: j = 0, j = nj - 1
     orthogonal: bool
     down_lines: tuple | None = None  # a blunt TE's two downstream lines, equally long (for the base block)
 
@@ -534,11 +588,13 @@ def _passage_block(upper, lower, s, chord, gamma, beta1, beta2, n_rest, upstream
         raise ValueError("a C-type passage's downstream shift is made by its caller")
     if len(lower) != len(upper) + m2 - m1:
         raise ValueError(f"walls of {len(upper)} and {len(lower)} points do not fit the shifts {shift}")
-    if not (-(n_up - 2) <= m1 and (to_outlet or m2 <= n_down - 2)):
-        raise InputError(f"periodic shift ({m1}, {m2}) is larger than the extensions ({n_up} upstream, {n_down} "
-                         "downstream points): use a smaller shift or more points")
+    _check_shift_range(shift, n_up, None if to_outlet else n_down)
     # Periodic lines: upstream from the LE along the inlet angle, downstream from the TE along the outlet angle.
     up = _upstream_line(le, beta1, upstream * chord, le_ds, n_up, m1 != 0)
+    jump = float(np.linalg.norm(up[-1] - up[-2])) / le_ds
+    if jump > 1.2:  # see _upstream_line: grading it from le_ds squeezed the cells between the two LEs
+        notes.append(f"the upstream periodic lines' spacing next to the leading edge is {jump:.2g} times the blade's "
+                     "there (a shifted upstream pair); periodic_shift='none' or an upstream offset of 0 avoids it")
     down = _extension(te, beta2, downstream * chord, te_ds, n_down) if n_down else te[None]
     down_top = down
     if n_down and not np.array_equal(lower[-1], te):
@@ -566,25 +622,24 @@ def _passage_block(upper, lower, s, chord, gamma, beta1, beta2, n_rest, upstream
     # straight i-line between the leading edges of neighbouring blades leaves them tangent to the
     # nose (or outside the passage, when staggered) and linear TFI folds, so the edge lines leave
     # each edge along the bisector of the corner the boundary makes there. Hermite blending folds
-    # where the nose faces upstream, so only the blade piece between ``nose`` chords from either
-    # edge of both walls has it; the nose and tail pieces are linear.
+    # where the nose faces upstream, so each wall has it only between ``nose`` chords from its own
+    # edges and past the corners' cuts, which follow the bisectors (see _borrowed_ends) rather
+    # than the wall normal; the nose and tail pieces are linear. With shifts the two walls' noses
+    # are at different i and the pieces between them have it on one wall; where that folds, both
+    # walls get the part that is clear of both noses (one range), and where that folds too, none.
     k_bottom, k_top = _nose_pair(upper, lower, nose)
-    i_nose = max(i_le + k_bottom, j_le + k_top)
+    front = max(i_le, j_le) + 1
+    noses = (max(i_le + k_bottom, front), max(j_le + k_top, front))
     if to_outlet:
-        i_tail = len(bottom) - 1
+        tails = (len(bottom) - 1, len(bottom) - 1)
     else:
         k_bottom, k_top = _nose_pair(upper[::-1], lower[::-1], nose)
-        i_tail = min(i_te - k_bottom, j_te - k_top)
-    if i_tail <= i_nose + 1:
+        back = min(i_te, j_te) - 1
+        tails = (min(i_te - k_bottom, back), min(j_te - k_top, back))
+    if min(tails) <= max(noses) + 1:
         raise InputError(f"{len(upper)} blade_points leave no surface points between the nose and the tail "
                          f"({nose:g} chords from each edge): use more blade_points or a smaller nose")
     corners = {i_le, j_le} if to_outlet else {i_le, j_le, i_te, j_te}
-    inside = corners | ({i_nose} if to_outlet else {i_nose, i_tail})
-    bounds = [0] + sorted(inside) + [len(bottom) - 1]
-    if len(set(bounds)) != len(bounds):
-        raise InputError(f"periodic shift {shift} puts a blade edge on the inlet or outlet line: use a smaller "
-                         "shift or longer extensions")
-    hermite_piece = bounds.index(i_nose)
     # Edge lines bulge to follow their bisectors; the nose and tail lines (no corner) stay straighter,
     # nearer the Hermite piece's own lines (a pull of 0.3 gave the least skew in trials).
     # Shifted, the edge cuts of a corner run side by side (see _borrowed_ends): less bulge (0.5
@@ -594,17 +649,27 @@ def _passage_block(upper, lower, s, chord, gamma, beta1, beta2, n_rest, upstream
             return 0.3
         return 0.5 if (m1 and i in (i_le, j_le)) or (m2 and i in (i_te, j_te)) else 1.0
 
-    cuts = [inlet] + [_edge_line(bottom, top, i, across, pull(i), _borrowed_ends(i, (i_le, i_te), (j_le, j_te)))
-                      for i in bounds[1:-1]] + [outlet]
-    walls = {"bottom": wall_spacing, "top": wall_spacing}
+    own = tuple(zip(noses, tails))
+    common = ((max(noses), min(tails)),) * 2
 
-    def build(hermite: bool) -> np.ndarray:
+    def build(hermite: tuple | None) -> np.ndarray:
+        """The block with Hermite blending at wall w over hermite[w] (j = 0, j = nj - 1; None: linear)."""
+        ranges = hermite or common  # linear: cut where the one range would be
+        inside = corners | {r[0] for r in ranges} | (set() if to_outlet else {r[1] for r in ranges})
+        bounds = [0] + sorted(inside) + [len(bottom) - 1]
+        if len(set(bounds)) != len(bounds):
+            raise InputError(f"periodic shift {shift} puts a blade edge on the inlet or outlet line: use a smaller "
+                             "shift or longer extensions")
+        cuts = [inlet] + [_edge_line(bottom, top, i, across, pull(i), _borrowed_ends(i, (i_le, i_te), (j_le, j_te)))
+                          for i in bounds[1:-1]] + [outlet]
         parts = []
         for k in range(len(bounds) - 1):
             rows = slice(bounds[k], bounds[k + 1] + 1)
+            sides = {side: wall_spacing for side, (a, b) in zip(("bottom", "top"), hermite or ())
+                     if a <= bounds[k] and bounds[k + 1] <= b}
             try:
                 piece = tfi(bottom[rows], cuts[k + 1], top[rows][::-1], cuts[k][::-1],
-                            orthogonal=walls if hermite and k == hermite_piece else None, progress=progress)
+                            orthogonal=sides or None, progress=progress)
             except InputError as error:
                 if "clockwise" not in str(error):
                     raise
@@ -614,21 +679,43 @@ def _passage_block(upper, lower, s, chord, gamma, beta1, beta2, n_rest, upstream
                                  "stagger, a larger pitch, longer upstream/downstream extensions or another "
                                  "periodic shift") from None
             parts.append(piece.points if k == len(bounds) - 2 else piece.points[:-1])
-        return np.concatenate(parts)
+        points = np.concatenate(parts)
+        # A cut inside a wall's Hermite part is a cubic, its first point off the wall only near the
+        # normal and wall spacing (1.6 deg, 0.92 in trials): put it where the pieces around it have theirs.
+        for (a, b), (j0, j1, sign) in zip(hermite or (), ((0, 1, 1.0), (-1, -2, -1.0))):
+            for i in (i for i in bounds if a < i < b):
+                t = points[i + 1, j0] - points[i - 1, j0]
+                points[i, j1] = points[i, j0] + sign * wall_spacing * np.array([-t[1], t[0]]) / np.linalg.norm(t)
+        return points
 
-    points = build(orthogonal)
-    if orthogonal and _folds(points)[0]:
-        notes.append("Hermite (orthogonal) blending at the blade folded this passage; the grid is linear TFI")
-        orthogonal = False
-        points = build(False)
-    count, where = _folds(points)
-    if count:
-        i, j = where
-        x, y = points[i, j]
-        raise MeshingError(f"the H-grid folds: {count} cell(s) with non-positive area, the first at cell "
-                           f"(i={i}, j={j}) near ({x:.4g}, {y:.4g}); try more points, a larger pitch, "
-                           "angles nearer the stagger or another periodic shift")
-    return _Passage(points, i_le, i_te, j_le, j_te, i_nose, i_tail, orthogonal, down_lines)
+    trials = ([own] if own != common else []) + [common] if orthogonal else []
+    for hermite in trials:
+        points = build(hermite)
+        if not _folds(points)[0]:
+            break
+    else:
+        hermite = None
+        if orthogonal:
+            notes.append("Hermite (orthogonal) blending at the blade folded this passage; the grid is linear TFI")
+            orthogonal = False
+        points = build(None)
+    _check_unfolded(points, "passage H block", "try more points, a larger pitch, angles nearer the stagger or "
+                    "another periodic shift")
+    if hermite == common and own != common:
+        notes.append(f"Hermite blending from each wall's own nose folded this passage: both walls have it over "
+                     f"i = {common[0][0]}..{common[0][1]} only, clear of both noses")
+    return _Passage(points, i_le, i_te, j_le, j_te, hermite or (), orthogonal, down_lines)
+
+
+def _check_shift_range(shift: tuple[int, int], n_up: int, n_down: int | None) -> None:
+    """InputError unless each offset leaves its extension's line (n points, the blade edge included)
+    at least one periodic pair besides the edge: |m| <= n - 2, either sign (a partner further
+    away runs past the inlet or outlet; n_down None: no downstream extension, checked elsewhere)."""
+    for name, m, n in (("upstream", shift[0], n_up), ("downstream", shift[1], n_down)):
+        if n is not None and abs(m) > n - 2:
+            raise InputError(f"periodic shift {tuple(shift)}: the {name} offset {m} is out of range, |offset| must "
+                             f"be at most {n - 2} (the {name} extension has {n} points): use a smaller shift, more "
+                             "points or a longer extension")
 
 
 def _upstream_line(le: np.ndarray, beta1: float, length_x: float, le_ds: float, n_up: int,
@@ -637,7 +724,11 @@ def _upstream_line(le: np.ndarray, beta1: float, length_x: float, le_ds: float, 
     spacing instead of the blade's LE spacing: a constant index offset pairs points a fixed number
     of places apart, so the lines across the passage are normal only where m spacings make
     s sin(beta); the blade's fine LE spacing on the periodic line would leave the lines next to
-    the LE (between the two blades' leading edges) nearly tangential and squeezed."""
+    the LE (between the two blades' leading edges) nearly tangential and squeezed. The price is a
+    spacing jump at the LE along i (4.4 times the blade's for NACA 6412 45 -> 15 deg, noted in
+    the grid's notes): graded from the blade's spacing by at most 1.2 per point instead, the
+    cells between the leading edges reached 67 deg (auto then kept the axial grid, 60.9) and
+    offsets of 2-4 folded there."""
     first = 0.5 * length_x / math.cos(math.radians(beta1)) / (n_up - 1) if shifted else le_ds
     return _extension(le, beta1, -length_x, first, n_up)[::-1]
 
@@ -686,6 +777,7 @@ def _o_type(placed, upper, lower, s, chord, gamma, beta1, beta2, n_rest, upstrea
                            f"chords, {len(base)} points) with a first cell of {first_cell:g} chords; give a "
                            "te_spacing near the base's thickness, a smaller first_cell, or use topology 'C' or 'H' "
                            "(a base block behind the trailing edge)") from None
+    _check_unfolded(o_block, "O block around the blade", f"use a thinner O block (o_thickness {o_thickness:g})")
     outer = o_block[:, -1]
     closed = outer
     if _segments_cross(closed, closed + [0.0, s]):
@@ -696,9 +788,12 @@ def _o_type(placed, upper, lower, s, chord, gamma, beta1, beta2, n_rest, upstrea
 
     def build(shift, trial_notes):
         m1, m2 = shift
-        if (m2 - m1) % 2 or abs(m2 - m1) // 2 > n - 9:
+        if (m2 - m1) % 2:
             raise InputError(f"periodic shift {shift}: around an O block the two offsets must differ by an even "
-                             f"number of points, at most {2 * (n - 9)} here")
+                             f"number of points (they differ by {m2 - m1})")
+        if abs(m2 - m1) // 2 > n - 9:
+            raise InputError(f"periodic shift {shift}: around an O block the two offsets may differ by at most "
+                             f"{2 * (n - 9)} points here (they differ by {m2 - m1})")
         # The outer line is split at the TE and opposite the LE, the front split moved by (m2 - m1) / 2
         # points so that its lower half, the upper wall, has m2 - m1 more points than its upper half.
         # (Moving the rear split instead, off the TE, folded the tail in every case tried.)
@@ -715,7 +810,7 @@ def _o_type(placed, upper, lower, s, chord, gamma, beta1, beta2, n_rest, upstrea
         m2 -= (m2 - m1) % 2  # the halves differ by an even count
         shift, (p, split) = _least_skew(build, _candidates(m1, m2, parity=True), notes)
     else:
-        p, split = build(shift, notes)
+        p, split = _explicit_shift(build, shift, notes)
     m1, m2 = shift
     points, i_le, i_te, orthogonal = p.points, p.i_le, p.i_te, p.orthogonal
     h = StructuredGrid(points, name="passage")
@@ -735,9 +830,6 @@ def _o_type(placed, upper, lower, s, chord, gamma, beta1, beta2, n_rest, upstrea
                    for face, r, kind in pairs[2]]
     multi = MultiBlockGrid([StructuredGrid(o_block, name="o-block"), h], connections, boundaries)
     multi.check(1e-12)
-    count, where = _folds(o_block)
-    if count:
-        raise MeshingError(f"the O block around the blade folds at cell {where}: use a thinner O block")
     _inner_block_note(notes, "O")
     _shift_note(notes, shift)
     if base is None:
@@ -782,6 +874,9 @@ def _c_type(placed, s, chord, gamma, beta1, beta2, n, n_rest, upstream, downstre
     distances = layer_distances(n_c, first_cell * chord, thickness * chord)
     c_block = hyperbolic(curve, distances, ends=("constant-x", "constant-x"), progress=progress,
                          name="c-block").points
+    # Its ends are held on the outlet plane: a thick block at a steep outlet angle skews the end
+    # cells into darts there (NACA 6412 at stagger 60, 0.1 chords thick; 0.05 built).
+    _check_unfolded(c_block, "C block around the blade", f"use a thinner C block (o_thickness {thickness:g})")
     outer = c_block[:, -1]
     if _segments_cross(outer, outer + [0.0, s]):
         raise InputError(f"the C block ({thickness:g} chords thick) of one blade overlaps the next blade's at "
@@ -792,10 +887,15 @@ def _c_type(placed, s, chord, gamma, beta1, beta2, n, n_rest, upstream, downstre
 
     def build(shift, trial_notes):
         m1, m2 = shift
-        if (m1 - m2) % 2 or abs(m1 - m2) // 2 > n - 9 or abs(m2) > n_wake - 2:
+        if abs(m2) > n_wake - 2:
+            raise InputError(f"periodic shift {shift}: the downstream offset {m2} is out of range, |offset| must be "
+                             f"at most {n_wake - 2} around a C block (the wake has {n_wake} points)")
+        if (m1 - m2) % 2:
             raise InputError(f"periodic shift {shift}: around a C block the two offsets must differ by an even "
-                             f"number of points, at most {2 * (n - 9)} here, and the downstream one be at most "
-                             f"{n_wake - 2} (the wake's points)")
+                             f"number of points (they differ by {m1 - m2})")
+        if abs(m1 - m2) // 2 > n - 9:
+            raise InputError(f"periodic shift {shift}: around a C block the two offsets may differ by at most "
+                             f"{2 * (n - 9)} points here (they differ by {m1 - m2})")
         # The H block's walls: the outer line split opposite the LE, moved by (m1 - m2) / 2 points so
         # that the upper branch has m1 - m2 more points, each branch cut short by the downstream shift
         # (the outer line's last points past the H block's oblique outlet are outflow).
@@ -814,13 +914,10 @@ def _c_type(placed, s, chord, gamma, beta1, beta2, n, n_rest, upstream, downstre
         m2 += (m1 - m2) % 2  # the branches differ by an even count
         shift, (p, split) = _least_skew(build, _candidates(m1, m2, parity=True), notes)
     else:
-        p, split = build(shift, notes)
+        p, split = _explicit_shift(build, shift, notes)
     m1, m2 = shift
     points, h_le, h_end, orthogonal = p.points, p.i_le, len(p.points) - 1, p.orthogonal
     (up_a, up_b), _, teeth = shifted_pairs(h_le, h_end, h_end, m1, 0)
-    count, where = _folds(c_block)
-    if count:
-        raise MeshingError(f"the C block around the blade folds at cell {where}: use a thinner C block")
     _inner_block_note(notes, "C")
     h = StructuredGrid(points, name="passage")
     blocks = [StructuredGrid(c_block, name="c-block"), h]
@@ -926,9 +1023,25 @@ def _nose_pair(upper: np.ndarray, lower: np.ndarray, nose: float) -> tuple[int, 
     return tuple(min(max(int(np.searchsorted(arc(c), nose * chord)), 2), len(c) - 3) for c in (upper, lower))
 
 
+def _bad_cells(points: np.ndarray) -> np.ndarray:
+    """(i, j) of the cells with a non-positive Jacobian at any corner (the quality module's corner
+    Jacobians): a dart-shaped (non-convex) cell passes the centre and diagonal tests but a solver
+    sees a negative volume at its reflex corner, so it counts as folded."""
+    fields = grid_quality(StructuredGrid(points)).fields
+    return np.argwhere((fields["min_corner_jacobian"] <= 0) | (fields["jacobian"] <= 0))
+
+
 def _folds(points: np.ndarray) -> tuple[int, tuple[int, int] | None]:
-    """(number of cells with signed area <= 0, the first of them)."""
-    d1 = points[1:, 1:] - points[:-1, :-1]
-    d2 = points[:-1, 1:] - points[1:, :-1]
-    bad = np.argwhere(d1[..., 0] * d2[..., 1] - d1[..., 1] * d2[..., 0] <= 0)
+    """(number of folded cells, see _bad_cells, the first of them)."""
+    bad = _bad_cells(points)
     return len(bad), (tuple(int(v) for v in bad[0]) if len(bad) else None)
+
+
+def _check_unfolded(points: np.ndarray, block: str, advice: str) -> None:
+    """MeshingError naming the block, the count, the first folded cell and where it is."""
+    count, where = _folds(points)
+    if count:
+        i, j = where
+        x, y = points[i:i + 2, j:j + 2].reshape(-1, 2).mean(axis=0)
+        raise MeshingError(f"the {block} folds: {count} cell(s) with a non-positive corner Jacobian, the first at "
+                           f"cell (i={i}, j={j}) near ({x:.4g}, {y:.4g}); {advice}")

@@ -70,19 +70,24 @@ def test_extension_skew_drops_below_the_measured_figures(rows):
     assert turbine["max_skew_deg_outflow"] < 50 < turbine_old["max_skew_deg_outflow"]
 
 
-@pytest.mark.parametrize("code,pitch,angles", CASES)
-def test_auto_never_makes_the_worst_passage_cell_worse(code, pitch, angles):
-    for topology in ("H", "O", "C"):
-        try:
-            old = cascade_grid(code, pitch, topology=topology, periodic_shift="none", **angles)
-        except meshloom.MeshingError:
-            continue  # the axial grid folds; auto may or may not find a shifted one that does not
-        new = cascade_grid(code, pitch, topology=topology, **angles)
-        passage = 0 if topology == "H" else 1
-        skew = [np.nanmax(grid_quality(g.multiblock.blocks[passage]).fields["max_angle_deviation_deg"])
-                for g in (new, old)]
-        assert skew[0] <= skew[1] + 1e-9, (topology, new.shift)
-        assert new.report()["folded_cells"] == 0
+# Staggered H rows where the shifted matching must win: (case, expected sign of the shifts).
+STAGGERED_H = [(("6412", 0.8, COMPRESSOR), 1), (("6412", 1.0, dict(stagger=30)), 1),
+               (("0012", 0.9, dict(stagger=-40)), -1)]
+
+
+@pytest.mark.parametrize("case,sign", STAGGERED_H)
+def test_auto_shifts_staggered_h_rows_and_beats_axial_in_the_extensions(case, sign):
+    code, pitch, angles = case
+    new = cascade_grid(code, pitch, **angles)
+    old = cascade_grid(code, pitch, periodic_shift="none", **angles)
+    assert new.shift != (0, 0) and all(sign * m > 0 for m in new.shift), new.shift
+    r, r_old = new.report(), old.report()
+    assert r["max_skew_deg_inflow"] < r_old["max_skew_deg_inflow"]
+    assert r["max_skew_deg_outflow"] < r_old["max_skew_deg_outflow"]
+    assert r["median_skew_deg"] < r_old["median_skew_deg"]
+    # The shifted grid was chosen, so its worst passage cell is no worse than the axial one's.
+    skew = [np.nanmax(grid_quality(g.grid).fields["max_angle_deviation_deg"]) for g in (new, old)]
+    assert skew[0] <= skew[1] and r["folded_cells"] == 0
 
 
 @pytest.mark.parametrize("case", SHIFTED)
@@ -171,8 +176,11 @@ def test_cgns_round_trip_passes_cgnscheck(rows, case, tmp_path, cgnscheck):
                                    (x.block_b, x.face_b, x.ranges(blocks)[1])}
         assert sides(r, back.blocks) == sides(c, result.multiblock.blocks)
         assert back.mismatch(r) <= 1e-12
-    assert sorted((p.block, p.face, p.kind) for p in back.boundaries) == \
-        sorted((p.block, p.face, p.kind) for p in result.multiblock.boundaries)
+    def patches(multi):  # whole-face patches as their full point range
+        return sorted((p.block, p.face, p.kind, p.range or (0, face_points(multi.blocks[p.block], p.face).shape[0] - 1))
+                      for p in multi.boundaries)
+
+    assert patches(back) == patches(result.multiblock)
     cgnscheck(path)
 
 
@@ -251,3 +259,132 @@ def test_su2_markers_take_the_saw_teeth(rows, tmp_path):
     counts = {text[k + 1]: int(text[k + 3]) for k, word in enumerate(text) if word == "MARKER_TAG="}
     assert counts["inlet"] == nj - 1 + m1 and counts["outlet"] == nj - 1 + m2
     assert counts["periodic_lower"] == counts["periodic_upper"]  # every periodic edge has its partner
+
+
+STEEP_C = [("6412", 1.0, dict(stagger=60)), ("0012", 1.0, dict(stagger=45)), ("0012", 0.9, dict(stagger=-40))]
+
+
+@pytest.mark.parametrize("code,pitch,angles", STEEP_C)
+@pytest.mark.parametrize("topology", ["H", "O", "C"])
+def test_steep_rows_build_without_dart_cells_or_raise(code, pitch, angles, topology):
+    # A dart-shaped cell has a positive centre Jacobian but a non-positive one at its reflex corner.
+    try:
+        result = cascade_grid(code, pitch, topology=topology, **angles)
+    except meshloom.MeshingError as error:
+        assert "cell (i=" in str(error) and "block" in str(error)
+        return
+    for b in result.multiblock.blocks:
+        assert grid_quality(b).summary["nonpositive_corner_jacobians"] == 0, (b.name, result.shift)
+    assert result.report()["folded_cells"] == 0
+
+
+def test_thick_c_block_at_a_steep_outlet_raises_and_a_thinner_one_builds():
+    # The C block's ends are held on the outlet plane: 0.1 chords thick at stagger 60 its end cells are darts.
+    with pytest.raises(meshloom.MeshingError, match="C block around the blade folds.*o_thickness"):
+        cascade_grid("6412", 1.0, topology="C", stagger=60)
+    result = cascade_grid("6412", 1.0, topology="C", stagger=60, o_thickness=0.05)
+    for b in result.multiblock.blocks:
+        assert grid_quality(b).fields["min_corner_jacobian"].min() > 0, b.name
+
+
+def test_report_counts_dart_cells_as_folded():
+    result = cascade_grid("6412", 0.8, **COMPRESSOR)
+    block = result.multiblock.blocks[0]
+    i, j = 80, 20  # pull one corner across its cell's diagonal: a dart, centre Jacobian still positive
+    p = block.points
+    p[i + 1, j + 1] = p[i, j] + 0.4 * (p[i + 1, j + 1] - p[i, j])
+    q = grid_quality(block)
+    assert q.folded == 0 and q.summary["nonpositive_corner_jacobians"] == 1
+    assert result.report()["folded_cells"] == q.summary["nonpositive_corner_jacobians"]
+
+
+def test_each_wall_keeps_its_own_hermite_part(rows):
+    # Shifted, blade 1's LE is m1 points after blade 0's: the suction side's orthogonal part starts
+    # at its own nose, as in the axial grid, not m1 points later at the pressure side's.
+    new, old = rows["H", "auto"].report(), rows["H", "none"].report()
+    (a0, b0), (a1, b1) = new["orthogonal_part_i_by_wall"]
+    assert a0 == old["orthogonal_part_i_by_wall"][0][0] and a1 - a0 == rows["H", "auto"].shift[0]
+    g = rows["H", "auto"].grid.points
+    for (a, b), (j0, j1) in zip(((a0, b0), (a1, b1)), ((0, 1), (-1, -2))):
+        wall, first = g[a:b + 1, j0], g[a:b + 1, j1]
+        t = np.gradient(wall, axis=0)
+        t /= np.linalg.norm(t, axis=1)[:, None]
+        off = (first - wall)[1:-1]
+        t = t[1:-1]
+        height = np.abs(t[:, 0] * off[:, 1] - t[:, 1] * off[:, 0])
+        assert np.all(np.abs(np.einsum("ij,ij->i", t, off)) < 0.02 * height)  # within about 1 deg of the normal
+        np.testing.assert_allclose(height, 1e-3, rtol=0.01)
+    assert new["wall_orthogonality_max_deviation_deg_orthogonal_part"] < 1.0
+
+
+@pytest.mark.parametrize("bad", ["+-3", "²", "3,", "1,2,3", "--3"])
+def test_cli_rejects_malformed_shifts_with_a_message(bad, tmp_path, capsys):
+    out = tmp_path / "row.x"
+    assert main(["cascade", "--naca", "6412", "--pitch", "0.8", "--stagger", "30", f"--periodic-shift={bad}",
+                 "-o", str(out)]) != 0
+    assert "periodic_shift" in capsys.readouterr().err and not out.exists()
+
+
+def test_cli_accepts_signed_and_spaced_shifts(tmp_path):
+    out = tmp_path / "row.x"
+    assert main(["cascade", "--naca", "6412", "--pitch", "0.8", "--stagger", "30", "--periodic-shift=+4, 3",
+                 "-o", str(out)]) == 0
+    assert json.loads((tmp_path / "row-report.json").read_text())["periodic_shift"] == [4, 3]
+
+
+@pytest.mark.parametrize("shift,side", [((60, 0), "upstream"), ((-60, 0), "upstream"), ((0, 60), "downstream"),
+                                        ((0, -60), "downstream"), ((70, 48), "upstream"), ((0, 2**70), "downstream")])
+def test_h_shifts_are_bounded_on_both_sides(shift, side):
+    # 161 points, 80 on the blade: the upstream line has 33 points, the downstream one 50.
+    limit = 31 if side == "upstream" else 48
+    with pytest.raises(meshloom.InputError, match=f"{side} offset .* at most {limit}"):
+        cascade_grid("6412", 0.8, periodic_shift=shift, **COMPRESSOR)
+    m1, m2 = shift
+    inside = (int(math.copysign(limit, m1)) if side == "upstream" else 0,
+              int(math.copysign(limit, m2)) if side == "downstream" else 0)
+    try:  # at the limit the offset is accepted (the grid may still fold or turn inside out, named as such)
+        cascade_grid("6412", 0.8, periodic_shift=inside, **COMPRESSOR)
+    except (meshloom.InputError, meshloom.MeshingError) as error:
+        assert "out of range" not in str(error)
+
+
+@pytest.mark.parametrize("topology,shift,message", [
+    ("C", (1000, 1000), "downstream offset 1000 is out of range"),
+    ("O", (1000, 1000), "upstream offset 1000 is out of range"),
+    ("O", (0, 3), "differ by an even number of points \\(they differ by 3\\)"),
+    ("C", (0, 3), "differ by an even number of points \\(they differ by -3\\)"),
+    ("O", (0, 400), "may differ by at most"),
+])
+def test_o_and_c_shift_errors_name_the_failed_condition(topology, shift, message):
+    with pytest.raises(meshloom.InputError, match=message) as error:
+        cascade_grid("6412", 0.8, topology=topology, periodic_shift=shift, **COMPRESSOR)
+    if "even" not in message:
+        assert "even" not in str(error.value)
+
+
+def test_explicit_shift_worse_than_axial_gets_a_note():
+    axial = cascade_grid("6412", 0.8, periodic_shift="none", **COMPRESSOR)
+    skew = lambda r: float(np.nanmax(grid_quality(r.grid).fields["max_angle_deviation_deg"]))  # noqa: E731
+    for shift in [(1, 1), (12, 6), (0, -40)]:
+        result = cascade_grid("6412", 0.8, periodic_shift=shift, **COMPRESSOR)
+        noted = [n for n in result.notes if "worst passage cell" in n]
+        worse = skew(result) > skew(axial) or skew(result) > 80
+        assert bool(noted) == worse, (shift, skew(result), skew(axial))
+        if noted:
+            assert f"{skew(result):.1f} deg" in noted[0] and f"{skew(axial):.1f} deg" in noted[0]
+    assert not [n for n in axial.notes if "worst passage cell" in n]
+    assert skew(cascade_grid("6412", 0.8, periodic_shift=(1, 1), **COMPRESSOR)) > 80  # the case that prompted it
+
+
+def test_spacing_jump_at_the_leading_edge_is_noted(rows):
+    for key in (("H", "auto"), ("H", "none")):
+        result = rows[key]
+        g = result.grid.points
+        noted = [n for n in result.notes if "spacing next to the leading edge" in n]
+        (_, (i0, _)), (_, (j0, _)) = result.walls
+        for line, i in ((g[:, 0], i0), (g[:, -1], j0)):
+            d = np.linalg.norm(np.diff(line, axis=0), axis=1)
+            jump = d[i - 1] / d[i]  # the periodic line's last spacing against the blade's first
+            assert bool(noted) == (jump > 1.2), (key, jump)
+            if noted:
+                assert f"{jump:.2g} times" in noted[0]
