@@ -788,16 +788,11 @@ def _o_type(placed, upper, lower, s, chord, gamma, beta1, beta2, n_rest, upstrea
 
     def build(shift, trial_notes):
         m1, m2 = shift
-        if (m2 - m1) % 2:
-            raise InputError(f"periodic shift {shift}: around an O block the two offsets must differ by an even "
-                             f"number of points (they differ by {m2 - m1})")
-        if abs(m2 - m1) // 2 > n - 9:
-            raise InputError(f"periodic shift {shift}: around an O block the two offsets may differ by at most "
-                             f"{2 * (n - 9)} points here (they differ by {m2 - m1})")
+        half = _half_difference(shift, m2 - m1, n, "an O block")
         # The outer line is split at the TE and opposite the LE, the front split moved by (m2 - m1) / 2
         # points so that its lower half, the upper wall, has m2 - m1 more points than its upper half.
         # (Moving the rear split instead, off the TE, folded the tail in every case tried.)
-        split = n - 1 + (m2 - m1) // 2
+        split = n - 1 + half
         o_upper, o_lower = outer[split:2 * n - 1], outer[:split + 1][::-1]  # front -> rear
         # The extensions get the points the lower wall took from the upper: ni in all.
         return _passage_block(o_upper, o_lower, s, chord, gamma, beta1, beta2, n_rest + (m2 - m1) // 2, upstream,
@@ -890,16 +885,11 @@ def _c_type(placed, s, chord, gamma, beta1, beta2, n, n_rest, upstream, downstre
         if abs(m2) > n_wake - 2:
             raise InputError(f"periodic shift {shift}: the downstream offset {m2} is out of range, |offset| must be "
                              f"at most {n_wake - 2} around a C block (the wake has {n_wake} points)")
-        if (m1 - m2) % 2:
-            raise InputError(f"periodic shift {shift}: around a C block the two offsets must differ by an even "
-                             f"number of points (they differ by {m1 - m2})")
-        if abs(m1 - m2) // 2 > n - 9:
-            raise InputError(f"periodic shift {shift}: around a C block the two offsets may differ by at most "
-                             f"{2 * (n - 9)} points here (they differ by {m1 - m2})")
+        half = _half_difference(shift, m1 - m2, n, "a C block")
         # The H block's walls: the outer line split opposite the LE, moved by (m1 - m2) / 2 points so
         # that the upper branch has m1 - m2 more points, each branch cut short by the downstream shift
         # (the outer line's last points past the H block's oblique outlet are outflow).
-        split = i_le - (m1 - m2) // 2
+        split = i_le - half
         c_upper, c_lower = outer[split:total - max(0, -m2)], outer[max(0, m2):split + 1][::-1]  # front -> outlet
         # The upstream extension gives up what the upper branch gains: ni in all.
         return _passage_block(c_upper, c_lower, s, chord, gamma, beta1, beta2,
@@ -957,6 +947,18 @@ def _c_type(placed, s, chord, gamma, beta1, beta2, n, n_rest, upstream, downstre
     extensions = ((1, (0, min(h_le, p.j_le) - 1)), (1, (wake, h_end - 1)))
     return CascadeGrid(multi, placed, chord, s, gamma, beta1, beta2, "C", first_cell, [("jmin", wall)], None,
                        time.perf_counter() - start, notes, base, shift, extensions)
+
+
+def _half_difference(shift, difference: int, n: int, block: str) -> int:
+    """Half the offsets' difference: the points by which the inner block's outer line moves its front
+    split. InputError unless the difference is even and leaves points on both halves."""
+    if difference % 2:
+        raise InputError(f"periodic shift {shift}: around {block} the two offsets must differ by an even "
+                         f"number of points (they differ by {difference})")
+    if abs(difference) // 2 > n - 9:
+        raise InputError(f"periodic shift {shift}: around {block} the two offsets may differ by at most "
+                         f"{2 * (n - 9)} points here (they differ by {difference})")
+    return difference // 2
 
 
 def _inner_block_note(notes: list[str], kind: str) -> None:
