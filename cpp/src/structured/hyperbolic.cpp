@@ -101,7 +101,8 @@ Grid2 hyperbolic_2d(const Points& curve, const HyperbolicOptions& options) {
   std::vector<double> marched(n, 0.0);
   // How much further than the achieved normal step the last layer asked for: the smoothing takes
   // a similar share of each step, so asking that much more lets the outer layer reach its
-  // distance instead of lagging by a fraction of the (large) last step.
+  // distance instead of lagging by a fraction of the (large) last step. It scales the distance
+  // still to go; the step asked stays between the layer's increment and 1.25 times it.
   std::vector<double> gain(n, 1.0), asked(n);
   // Length of the two layer segments at each point, on the previous and the current layer: their
   // ratio tells where neighbouring grid lines converge.
@@ -135,6 +136,7 @@ Grid2 hyperbolic_2d(const Points& curve, const HyperbolicOptions& options) {
     // (in full from 4 spacings): lines cannot converge much in a step far below their spacing, and
     // there averaging only lets a line at a spacing minimum (the clustered trailing edge of a
     // C-grid) step further than its neighbours, a growth of 0.1406 where the layers ask 0.1305.
+    // The lines fanning around a sharp convex corner keep the full weight: their fan needs it.
     const double nu = 0.5 * fraction;
     for (std::size_t k = 0; k < n; ++k) weight[k] = nu * std::max(beside[k], std::min(1.0, 0.25 * ds / spacing[k]));
     for (int pass = 0; nu > 0 && pass < options.area_smoothing; ++pass) {
