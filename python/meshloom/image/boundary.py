@@ -14,13 +14,11 @@
 """
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass
 
 import numpy as np
 
-from .._arrays import positive_number
-from .._core import InputError
+from .._arrays import non_negative_number, positive_number
 from .._core import image as _image
 from ..progress import ProgressArg, progress_callback
 from .volume import Volume
@@ -142,12 +140,7 @@ def boundary_points(volume, sigma_mm: float | None = None, threshold: float | No
     if threshold is None:
         threshold = default_threshold(grad_i, grad_j, grad_k)
     else:
-        try:
-            threshold = float(threshold)
-        except (TypeError, ValueError):
-            raise InputError(f"threshold must be a number (intensity per mm), got {threshold!r}") from None
-        if not (math.isfinite(threshold) and threshold >= 0):
-            raise InputError(f"threshold must be finite and >= 0 (intensity per mm), got {threshold!r}")
+        threshold = non_negative_number(threshold, "threshold (intensity per mm)")
     with progress_callback(progress, volume.data.size) as callback:
         arrays = _image.boundary_points(
             grad_i, grad_j, grad_k, [float(v) for v in volume.spacing], [float(v) for v in volume.origin],

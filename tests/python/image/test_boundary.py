@@ -105,6 +105,8 @@ def test_default_threshold_keeps_no_noise_points():
     (np.zeros((6, 6, 6)), {"sigma_mm": -1.0}, "sigma"),
     (np.zeros((6, 6, 6)), {"sigma_mm": float("nan")}, "sigma"),
     (np.zeros((6, 6, 6)), {"threshold": -1.0}, "threshold"),
+    (np.zeros((6, 6, 6)), {"threshold": float("nan")}, r"threshold \(intensity per mm\) must be finite"),
+    (np.zeros((6, 6, 6)), {"threshold": "high"}, r"threshold \(intensity per mm\) must be a number"),
     (np.zeros((6, 6, 6)), {"fit": "cubic"}, "fit"),
 ])
 def test_bad_input(volume, kwargs, match):
