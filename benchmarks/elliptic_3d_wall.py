@@ -17,25 +17,9 @@ from __future__ import annotations
 
 import numpy as np
 
-from meshloom.structured import elliptic_3d
+from meshloom.structured import elliptic_3d, grid_quality
 from meshloom.structured.elliptic_3d_wall_examples import CASES, first_cells, twisted_shell
 from timing import best_of
-
-
-def _folded(p: np.ndarray) -> int:
-    """Cells with a corner Jacobian that is not positive (the grids here are right-handed)."""
-    bad = np.zeros(tuple(s - 1 for s in p.shape[:3]), bool)
-    for c in range(8):
-        b = [(c >> d) & 1 for d in range(3)]
-        sl = lambda o: p[o[0]:p.shape[0] - 1 + o[0], o[1]:p.shape[1] - 1 + o[1], o[2]:p.shape[2] - 1 + o[2]]  # noqa: E731
-        edges, sign = [], 1
-        for d in range(3):
-            f = list(b)
-            f[d] = 1 - f[d]
-            edges.append(sl(f) - sl(b))
-            sign = -sign if b[d] else sign
-        bad |= sign * np.einsum("...i,...i", edges[0], np.cross(edges[1], edges[2])) <= 0
-    return int(bad.sum())
 
 
 def _row(name, p0, face, periodic, first_cell) -> str:
@@ -48,7 +32,8 @@ def _row(name, p0, face, periodic, first_cell) -> str:
     points = int(np.prod(p0.shape[:3]))
     return (f"| {name} ({face}) | {points:,} | {before['angle_deg'].max():.1f} / {err(before):.1f} | "
             f"{after['angle_deg'].max():.3f} / {err(after):.3f} | {r.iterations} / {r.linear_iterations} | "
-            f"{r.residual:.1e} | {_folded(r.grid.points)} | {t_wall:.2f} | {t_plain:.2f} "
+            f"{r.residual:.1e} | {grid_quality(r.grid).summary['nonpositive_corner_jacobians']} | "
+            f"{t_wall:.2f} | {t_plain:.2f} "
             f"({kept['angle_deg'].max():.1f} deg) | {t_wall / t_plain:.1f} |")
 
 
