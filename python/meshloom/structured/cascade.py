@@ -400,15 +400,11 @@ def cascade_grid(blade, pitch: float, *, chord: float = 1.0, stagger: float | No
     g = StructuredGrid(points, name="passage")
     ni = len(points)
     pairs = shifted_pairs(i_le, i_te, ni - 1, m1, m2)
-    connections = [Connection(0, "jmin", 0, "jmax", (1,), name, range_a=ra, range_b=rb, translation=(0.0, s))
-                   for name, (ra, rb) in zip(("periodic_upstream", "periodic_downstream"), pairs[:2])]
+    connections, periodic_patches = _periodic_pairs(0, pairs, s)
     boundaries = [BoundaryPatch(0, "jmin", "wall", "blade", range=(i_le, i_te)),
                   BoundaryPatch(0, "jmax", "wall", "blade", range=(p.j_le, p.j_te)),
                   BoundaryPatch(0, "imin", "inflow", "inlet"), BoundaryPatch(0, "imax", "outflow", "outlet")]
-    boundaries += [BoundaryPatch(0, face, "periodic", f"periodic_{side}", range=pair[k])
-                   for k, (face, side) in enumerate((("jmin", "lower"), ("jmax", "upper"))) for pair in pairs[:2]]
-    boundaries += [BoundaryPatch(0, face, kind, "inlet" if kind == "inflow" else "outlet", range=r)
-                   for face, r, kind in pairs[2]]
+    boundaries += periodic_patches
     blocks = [g]
     if base is not None:
         # Behind a blunt TE the passage's two downstream lines start one base apart: a base block
@@ -815,14 +811,11 @@ def _o_type(placed, upper, lower, s, chord, gamma, beta1, beta2, n_rest, upstrea
                    Connection(1, "jmin", 0, "jmax", (1,), "o-upper", range_a=(i_le, i_te), range_b=(split, 2 * n - 2)),
                    Connection(1, "jmax", 0, "jmax", (-1,), "o-lower", range_a=(p.j_le, p.j_te), range_b=(0, split),
                               translation=(0.0, -s))]
-    connections += [Connection(1, "jmin", 1, "jmax", (1,), name, range_a=ra, range_b=rb, translation=(0.0, s))
-                    for name, (ra, rb) in zip(("periodic_upstream", "periodic_downstream"), pairs[:2])]
+    periodic_connections, periodic_patches = _periodic_pairs(1, pairs, s)
+    connections += periodic_connections
     boundaries = [BoundaryPatch(0, "jmin", "wall", "blade"),
                   BoundaryPatch(1, "imin", "inflow", "inlet"), BoundaryPatch(1, "imax", "outflow", "outlet")]
-    boundaries += [BoundaryPatch(1, face, "periodic", f"periodic_{side}", range=pair[k])
-                   for k, (face, side) in enumerate((("jmin", "lower"), ("jmax", "upper"))) for pair in pairs[:2]]
-    boundaries += [BoundaryPatch(1, face, kind, "inlet" if kind == "inflow" else "outlet", range=r)
-                   for face, r, kind in pairs[2]]
+    boundaries += periodic_patches
     multi = MultiBlockGrid([StructuredGrid(o_block, name="o-block"), h], connections, boundaries)
     multi.check(1e-12)
     _inner_block_note(notes, "O")
@@ -947,6 +940,20 @@ def _c_type(placed, s, chord, gamma, beta1, beta2, n, n_rest, upstream, downstre
     extensions = ((1, (0, min(h_le, p.j_le) - 1)), (1, (wake, h_end - 1)))
     return CascadeGrid(multi, placed, chord, s, gamma, beta1, beta2, "C", first_cell, [("jmin", wall)], None,
                        time.perf_counter() - start, notes, base, shift, extensions)
+
+
+def _periodic_pairs(block: int, pairs, pitch: float) -> tuple[list[Connection], list[BoundaryPatch]]:
+    """The H passage block's periodic connections (upstream and downstream pairs, one pitch apart),
+    the periodic patches on both of its periodic lines, and the saw-tooth inflow / outflow patches
+    that a shifted matching leaves (``pairs`` from ``shifted_pairs``)."""
+    connections = [Connection(block, "jmin", block, "jmax", (1,), name, range_a=ra, range_b=rb,
+                              translation=(0.0, pitch))
+                   for name, (ra, rb) in zip(("periodic_upstream", "periodic_downstream"), pairs[:2])]
+    patches = [BoundaryPatch(block, face, "periodic", f"periodic_{side}", range=pair[k])
+               for k, (face, side) in enumerate((("jmin", "lower"), ("jmax", "upper"))) for pair in pairs[:2]]
+    patches += [BoundaryPatch(block, face, kind, "inlet" if kind == "inflow" else "outlet", range=r)
+                for face, r, kind in pairs[2]]
+    return connections, patches
 
 
 def _half_difference(shift, difference: int, n: int, block: str) -> int:
