@@ -10,7 +10,9 @@ structured::PatchEdge patch_edge(const std::string& name) {
   if (name == "constant-x") return structured::PatchEdge::ConstantX;
   if (name == "constant-y") return structured::PatchEdge::ConstantY;
   if (name == "constant-z") return structured::PatchEdge::ConstantZ;
-  throw InputError("edge condition must be 'free', 'constant-x', 'constant-y' or 'constant-z', got '" + name + "'");
+  if (name == "pole") return structured::PatchEdge::Pole;
+  throw InputError("edge condition must be 'free', 'constant-x', 'constant-y', 'constant-z' or 'pole', got '" + name +
+                   "'");
 }
 
 }  // namespace

@@ -120,6 +120,59 @@ TEST(Hyperbolic3d, SphereBandLayersStaySphericalAndOrthogonal) {
     }
 }
 
+// Centre Jacobian det[E_i, E_j, E_k] of each hexahedron, the edges averaged over the cell (the
+// fold test of hyperbolic_3d and quality.hpp); a pole's cells have collapsed corners.
+double min_centre_jacobian(const Grid3& g) {
+  double worst = std::numeric_limits<double>::infinity();
+  for (std::size_t i = 0; i + 1 < g.ni; ++i)
+    for (std::size_t j = 0; j + 1 < g.nj; ++j)
+      for (std::size_t k = 0; k + 1 < g.nk; ++k) {
+        double e[3][3] = {};
+        for (int a = 0; a < 2; ++a)
+          for (int b = 0; b < 2; ++b)
+            for (int x = 0; x < 3; ++x) {
+              e[0][x] += g.at(i + 1, j + a, k + b)[x] - g.at(i, j + a, k + b)[x];
+              e[1][x] += g.at(i + a, j + 1, k + b)[x] - g.at(i + a, j, k + b)[x];
+              e[2][x] += g.at(i + a, j + b, k + 1)[x] - g.at(i + a, j + b, k)[x];
+            }
+        worst = std::min(worst, e[0][0] * (e[1][1] * e[2][2] - e[1][2] * e[2][1]) -
+                                    e[0][1] * (e[1][0] * e[2][2] - e[1][2] * e[2][0]) +
+                                    e[0][2] * (e[1][0] * e[2][1] - e[1][1] * e[2][0]));
+      }
+  return worst;
+}
+
+TEST(Hyperbolic3d, WholeSphereMarchesThroughItsPoles) {
+  const std::size_t n_lon = 48, n_lat = 25;
+  Grid2 s = sphere_band(n_lon, n_lat, 90.0);
+  for (std::size_t i = 0; i < n_lon; ++i)  // exact poles (cos 90 deg is 6e-17)
+    for (int x = 0; x < 3; ++x) s.at(i, 0)[x] = x == 2 ? -1.0 : 0.0, s.at(i, n_lat - 1)[x] = x == 2 ? 1.0 : 0.0;
+  Hyperbolic3dOptions opt;
+  opt.distances = geometric_distances(30, 1e-3, 1.2);
+  opt.periodic_i = true;
+  opt.j_min = opt.j_max = PatchEdge::Pole;
+  const auto g = hyperbolic_3d(s, opt);
+  EXPECT_GT(min_centre_jacobian(g), 0);
+  for (std::size_t k = 1; k < g.nk; ++k) {
+    const double d = opt.distances[k - 1];
+    for (std::size_t i = 0; i < g.ni; ++i) {
+      for (std::size_t j : {std::size_t(0), n_lat - 1}) {  // one point, on the axis, at the layer distance
+        const double* p = g.at(i, j, k);
+        EXPECT_EQ(p[0], g.at(0, j, k)[0]);
+        EXPECT_NEAR(std::hypot(p[0], p[1]), 0.0, 1e-12);
+        EXPECT_NEAR(std::abs(p[2]), 1.0 + d, 1e-12);
+      }
+      // The rings beside the poles included (2 %, as a latitude band's layers on this coarse
+      // surface; averaging cell volumes into the pole drove them 16 % ahead).
+      for (std::size_t j = 1; j + 1 < n_lat; ++j)
+        EXPECT_NEAR(radius(g.at(i, j, k)), 1.0 + d, 0.02 * d) << i << ", " << j << ", " << k;
+    }
+  }
+  // Without the pole the same surface is refused as degenerate.
+  opt.j_min = opt.j_max = PatchEdge::ConstantZ;
+  EXPECT_THROW(hyperbolic_3d(s, opt), InputError);
+}
+
 TEST(Hyperbolic3d, TorusPeriodicInBothDirections) {
   const std::size_t nu = 40, nv = 20;
   const double R = 3, a = 1;
@@ -239,7 +292,19 @@ TEST(Hyperbolic3d, BadInputs) {
   opt.periodic_i = true;
   EXPECT_THROW(hyperbolic_3d(repeated, opt), InputError);  // the seam repeated
   EXPECT_NO_THROW(hyperbolic_3d(band, opt));
-  EXPECT_THROW(hyperbolic_3d(sphere_band(8, 5, 90.0), opt), InputError);  // closed at the poles
+  EXPECT_NO_THROW(hyperbolic_3d(sphere_band(8, 5, 90.0), opt));  // closed at its poles: marched through them
+  Grid2 pinched = band;
+  for (int x = 0; x < 3; ++x) pinched.at(3, 2)[x] = pinched.at(4, 2)[x];
+  EXPECT_THROW(hyperbolic_3d(pinched, opt), InputError);  // coincident points off a pole
+  opt.j_max = PatchEdge::Pole;
+  EXPECT_THROW(hyperbolic_3d(band, opt), InputError);  // a pole whose points do not coincide
+  opt.j_max = PatchEdge::Free;
+  opt.periodic_i = false;
+  opt.j_min = PatchEdge::Pole;
+  EXPECT_THROW(hyperbolic_3d(sphere_band(8, 5, 90.0), opt), InputError);  // a pole needs a periodic ring
+  opt.j_min = PatchEdge::Free;
+  EXPECT_THROW(hyperbolic_3d(sphere_band(8, 5, 90.0), opt), InputError);  // collapsed, not around a cut
+  opt.periodic_i = true;
   opt.i_min = PatchEdge::ConstantX;
   EXPECT_THROW(hyperbolic_3d(band, opt), InputError);  // plane condition on a periodic edge
 }

@@ -28,6 +28,7 @@ def _cases():
     # Lecture 3.4's exercise domains, smoothed by the elliptic solvers (converged to 1e-8).
     from .structured import hyperbolic_examples as hx
 
+    yield "sphere", [hx.sphere()], "3-D hyperbolic marching from a whole sphere, its poles a singular axis"
     yield "sphere-band", [hx.sphere_band()], "3-D hyperbolic marching from a periodic latitude band of a sphere"
     yield "wing", [hx.wing()], "3-D hyperbolic marching: tapered swept NACA 0012, symmetry plane at the root"
     yield "elliptic-cube", [ee.elliptic_cube()], "3-D Winslow with P, Q, R from the clustered TFI grid"

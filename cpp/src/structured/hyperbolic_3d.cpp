@@ -28,7 +28,8 @@ int plane_axis(PatchEdge e) {
     case PatchEdge::ConstantX: return 0;
     case PatchEdge::ConstantY: return 1;
     case PatchEdge::ConstantZ: return 2;
-    case PatchEdge::Free: break;
+    case PatchEdge::Free:
+    case PatchEdge::Pole: break;
   }
   return -1;
 }
@@ -87,6 +88,10 @@ public:
     // Second-order one-sided differences at free edges: the chord to the neighbour would tilt the
     // edge's normal by half the angle between them.
     auto second = [&](std::size_t b) { return d == 0 ? r[index(b, j)] : r[index(i, b)]; };
+    if ((a == 0 && dir.lo == PatchEdge::Pole) || (a + 1 == dir.n && dir.hi == PatchEdge::Pole)) {
+      nb.tangent = {};  // the pole's normal comes from its ring (see hyperbolic_3d)
+      return nb;
+    }
     if (a == 0) {
       if (dir.lo == PatchEdge::Free) {
         nb.one_sided = true;
@@ -112,6 +117,38 @@ private:
   Direction d_[2];
 };
 
+// Point b of the surface line a along direction d's edges (d = 0: the line i = a; d = 1: j = a).
+const double* edge_point(const Grid2& surface, int d, std::size_t a, std::size_t b) {
+  return d == 0 ? surface.at(a, b) : surface.at(b, a);
+}
+
+// The options with each free edge whose points coincide across a periodic direction made a pole:
+// a latitude-longitude sphere marches as given.
+Hyperbolic3dOptions with_poles(const Grid2& surface, Hyperbolic3dOptions o) {
+  if (surface.dim != 3 || surface.ni < 3 || surface.nj < 3 || surface.xyz.size() != surface.ni * surface.nj * 3)
+    return o;  // check_inputs names the problem
+  double lo[3] = {1e300, 1e300, 1e300}, hi[3] = {-1e300, -1e300, -1e300};
+  for (std::size_t k = 0; k < surface.ni * surface.nj; ++k)
+    for (std::size_t c = 0; c < 3; ++c) {
+      lo[c] = std::min(lo[c], surface.xyz[3 * k + c]);
+      hi[c] = std::max(hi[c], surface.xyz[3 * k + c]);
+    }
+  const double size = std::max({hi[0] - lo[0], hi[1] - lo[1], hi[2] - lo[2]});
+  const bool periodic[2] = {o.periodic_i, o.periodic_j};
+  const std::size_t n[2] = {surface.ni, surface.nj};
+  PatchEdge* edges[2][2] = {{&o.i_min, &o.i_max}, {&o.j_min, &o.j_max}};
+  for (int d = 0; d < 2; ++d)
+    for (int side = 0; side < 2; ++side) {
+      if (periodic[d] || !periodic[1 - d] || *edges[d][side] != PatchEdge::Free) continue;
+      const std::size_t a = side ? n[d] - 1 : 0;
+      bool collapsed = size > 0;
+      for (std::size_t b = 1; collapsed && b < n[1 - d]; ++b)
+        collapsed = distance(edge_point(surface, d, a, b), edge_point(surface, d, a, 0), 3) <= 1e-12 * size;
+      if (collapsed) *edges[d][side] = PatchEdge::Pole;
+    }
+  return o;
+}
+
 void check_inputs(const Grid2& surface, const Hyperbolic3dOptions& o) {
   validate(surface, "surface");
   require(surface.dim == 3, "hyperbolic_3d needs a surface patch with 3 coordinates per point");
@@ -126,8 +163,12 @@ void check_inputs(const Grid2& surface, const Hyperbolic3dOptions& o) {
     if (periodic[d]) {
       require(edges[d][0] == PatchEdge::Free && edges[d][1] == PatchEdge::Free,
               std::string("the surface is periodic in ") + name + ": its " + name +
-                  " edges cannot have plane conditions");
+                  " edges cannot have plane or pole conditions");
     }
+    for (int side = 0; side < 2; ++side)
+      if (edges[d][side] == PatchEdge::Pole)
+        require(periodic[1 - d], std::string("edge ") + edge_name(side, name) + " is a pole: the surface must be " +
+                                     "periodic in " + (d ? "i" : "j") + ", around the pole");
   }
   // Symmetry edges must lie on their plane (to a tolerance relative to the patch size).
   double lo[3] = {1e300, 1e300, 1e300}, hi[3] = {-1e300, -1e300, -1e300};
@@ -140,6 +181,19 @@ void check_inputs(const Grid2& surface, const Hyperbolic3dOptions& o) {
   require(size > 0, "the surface patch is a single point");
   for (int d = 0; d < 2; ++d)
     for (int side = 0; side < 2; ++side) {
+      if (edges[d][side] != PatchEdge::Pole) continue;
+      const std::size_t a = side ? n[d] - 1 : 0;
+      for (std::size_t b = 1; b < n[1 - d]; ++b)
+        require(distance(edge_point(surface, d, a, b), edge_point(surface, d, a, 0), 3) <= 1e-9 * size,
+                std::string("edge ") + edge_name(side, d ? "j" : "i") + " is a pole, but its points do not " +
+                    "coincide (point " + std::to_string(b) + ")");
+    }
+  // A pole's own points coincide by definition; its pairs are left out of the checks below.
+  auto on_pole = [&](int d, std::size_t a) {
+    return (a == 0 && edges[d][0] == PatchEdge::Pole) || (a + 1 == n[d] && edges[d][1] == PatchEdge::Pole);
+  };
+  for (int d = 0; d < 2; ++d)
+    for (int side = 0; side < 2; ++side) {
       const int axis = plane_axis(edges[d][side]);
       if (axis < 0) continue;
       const std::size_t a = side ? n[d] - 1 : 0, count = n[1 - d];
@@ -149,26 +203,28 @@ void check_inputs(const Grid2& surface, const Hyperbolic3dOptions& o) {
                 std::string("edge ") + edge_name(side, d ? "j" : "i") + " is to stay on a plane " +
                     "xyz"[axis] + " = const, but its points are not on one (point " + std::to_string(b) + ")");
     }
+  const std::string collapsed =
+      "only a whole edge collapsed to one point across a periodic direction can be marched: a pole)";
   auto point_name = [](std::size_t i, std::size_t j) {
     return "(" + std::to_string(i) + ", " + std::to_string(j) + ")";
   };
   for (std::size_t i = 0; i < surface.ni; ++i)
     for (std::size_t j = 0; j < surface.nj; ++j) {
       // Coincident to round-off: a pole computed with cos(90 deg) = 6e-17 is still a pole.
-      require(i + 1 == surface.ni || distance(surface.at(i, j), surface.at(i + 1, j), 3) > 1e-12 * size,
-              "surface points " + point_name(i, j) + " and " + point_name(i + 1, j) +
-                  " coincide (collapsed edges and poles are not supported)");
-      require(j + 1 == surface.nj || distance(surface.at(i, j), surface.at(i, j + 1), 3) > 1e-12 * size,
-              "surface points " + point_name(i, j) + " and " + point_name(i, j + 1) +
-                  " coincide (collapsed edges and poles are not supported)");
+      require(i + 1 == surface.ni || on_pole(1, j) ||
+                  distance(surface.at(i, j), surface.at(i + 1, j), 3) > 1e-12 * size,
+              "surface points " + point_name(i, j) + " and " + point_name(i + 1, j) + " coincide (" + collapsed);
+      require(j + 1 == surface.nj || on_pole(0, i) ||
+                  distance(surface.at(i, j), surface.at(i, j + 1), 3) > 1e-12 * size,
+              "surface points " + point_name(i, j) + " and " + point_name(i, j + 1) + " coincide (" + collapsed);
     }
   if (o.periodic_i)
     for (std::size_t j = 0; j < surface.nj; ++j)
-      require(distance(surface.at(0, j), surface.at(surface.ni - 1, j), 3) > 0,
+      require(on_pole(1, j) || distance(surface.at(0, j), surface.at(surface.ni - 1, j), 3) > 0,
               "a surface periodic in i must not repeat its first i-line at the end");
   if (o.periodic_j)
     for (std::size_t i = 0; i < surface.ni; ++i)
-      require(distance(surface.at(i, 0), surface.at(i, surface.nj - 1), 3) > 0,
+      require(on_pole(0, i) || distance(surface.at(i, 0), surface.at(i, surface.nj - 1), 3) > 0,
               "a surface periodic in j must not repeat its first j-line at the end");
   require(!o.distances.empty(), "hyperbolic_3d needs at least one layer distance");
   require_finite(o.distances.data(), o.distances.size(), "layer distances");
@@ -183,7 +239,8 @@ void check_inputs(const Grid2& surface, const Hyperbolic3dOptions& o) {
 
 // Solves one line of the factored system (I + C d - e D2) x = rhs along direction d, the unknowns
 // and right-hand sides being `x` in line order. Edge rows follow the patch's edge conditions:
-// a symmetry edge folds the mirrored neighbour into the inner one, a free edge copies its neighbour.
+// a symmetry edge folds the mirrored neighbour into the inner one, a free edge copies its neighbour,
+// a pole keeps its right-hand side (its own step).
 void solve_line(const Direction& dir, const std::vector<M3>& C, const std::vector<double>& ei, std::vector<V3>& x,
                 std::vector<M3>& L, std::vector<M3>& D, std::vector<M3>& U) {
   const std::size_t n = dir.n;
@@ -196,14 +253,18 @@ void solve_line(const Direction& dir, const std::vector<M3>& C, const std::vecto
     internal::solve_cyclic_block_tridiagonal(L, D, U, x);
     return;
   }
-  if (dir.lo == PatchEdge::Free) {
+  if (dir.lo == PatchEdge::Pole) {
+    D[0] = M3::identity(), U[0] = M3{};  // x[0] is the pole's own step
+  } else if (dir.lo == PatchEdge::Free) {
     D[0] = M3::identity();
     U[0] = M3::identity(-1.0);
     x[0] = {};
   } else {
     U[0] = U[0] + L[0] * mirror_matrix(plane_axis(dir.lo));
   }
-  if (dir.hi == PatchEdge::Free) {
+  if (dir.hi == PatchEdge::Pole) {
+    D[n - 1] = M3::identity(), L[n - 1] = M3{};
+  } else if (dir.hi == PatchEdge::Free) {
     D[n - 1] = M3::identity();
     L[n - 1] = M3::identity(-1.0);
     x[n - 1] = {};
@@ -215,7 +276,8 @@ void solve_line(const Direction& dir, const std::vector<M3>& C, const std::vecto
 
 }  // namespace
 
-Grid3 hyperbolic_3d(const Grid2& surface, const Hyperbolic3dOptions& options) {
+Grid3 hyperbolic_3d(const Grid2& surface, const Hyperbolic3dOptions& given) {
+  const Hyperbolic3dOptions options = with_poles(surface, given);
   check_inputs(surface, options);
   const Patch patch({surface.ni, options.periodic_i, options.i_min, options.i_max},
                     {surface.nj, options.periodic_j, options.j_min, options.j_max});
@@ -250,6 +312,28 @@ Grid3 hyperbolic_3d(const Grid2& surface, const Hyperbolic3dOptions& options) {
   std::vector<double> ei_xi(count), ei_eta(count);
   std::vector<M3> c_xi(count), c_eta(count);
 
+  // Poles: the collapsed line's points, those of its ring (the next line in) and of the line after.
+  struct Pole {
+    std::vector<std::size_t> row, ring, beyond;
+  };
+  std::vector<Pole> poles;
+  std::vector<char> on_pole(count, 0);
+  const PatchEdge edges[2][2] = {{options.i_min, options.i_max}, {options.j_min, options.j_max}};
+  for (int d = 0; d < 2; ++d)
+    for (int side = 0; side < 2; ++side) {
+      if (edges[d][side] != PatchEdge::Pole) continue;
+      const std::size_t n = patch.direction(d).n;
+      const std::size_t line[3] = {side ? n - 1 : 0, side ? n - 2 : 1, side ? n - 3 : 2};
+      Pole pole;
+      for (std::size_t b = 0; b < patch.direction(1 - d).n; ++b) {
+        std::size_t at[3];
+        for (int c = 0; c < 3; ++c) at[c] = d == 0 ? patch.index(line[c], b) : patch.index(b, line[c]);
+        pole.row.push_back(at[0]), pole.ring.push_back(at[1]), pole.beyond.push_back(at[2]);
+        on_pole[at[0]] = 1;
+      }
+      poles.push_back(std::move(pole));
+    }
+
   auto tangents = [&] {
     for (std::size_t i = 0; i < ni; ++i)
       for (std::size_t j = 0; j < nj; ++j) {
@@ -262,15 +346,30 @@ Grid3 hyperbolic_3d(const Grid2& surface, const Hyperbolic3dOptions& options) {
         span_xi[k] = internal::norm(a.after - r[k]) + internal::norm(r[k] - a.before);
         span_eta[k] = internal::norm(b.after - r[k]) + internal::norm(r[k] - b.before);
       }
+    // A pole's normal: its ring's normals summed (area-weighted, they all lean away from the
+    // axis), with the ring's mean area element so that its cell volumes match the ring's.
+    for (const Pole& pole : poles) {
+      V3 sum;
+      double mean_area = 0;
+      for (std::size_t k : pole.ring) sum = sum + normal[k], mean_area += area[k];
+      mean_area /= double(pole.ring.size());
+      const double length = internal::norm(sum);
+      if (!(length > 1e-9 * mean_area * double(pole.ring.size())))
+        throw MeshingError("the ring around a pole has no mean normal (its normals cancel): the surface around "
+                           "the pole is not a cap");
+      for (std::size_t k : pole.row) normal[k] = (mean_area / length) * sum, area[k] = mean_area;
+    }
   };
   tangents();
   for (std::size_t i = 0; i < ni; ++i)
     for (std::size_t j = 0; j < nj; ++j) {
       const std::size_t k = patch.index(i, j);
+      if (on_pole[k]) continue;
       const double lx = internal::norm(txi[k]), le = internal::norm(teta[k]);
       require(lx > 0 && le > 0 && area[k] > 1e-9 * lx * le,
               "the surface is degenerate at point (" + std::to_string(i) + ", " + std::to_string(j) +
-                  "): its i and j tangents are zero or parallel (collapsed edges and poles are not supported)");
+                  "): its i and j tangents are zero or parallel (only an edge collapsed to one point across a "
+                  "periodic direction can be marched, as a pole)");
     }
 
   // Neighbour averaging over the four neighbours (mirror images at symmetry edges, the point
@@ -281,6 +380,12 @@ Grid3 hyperbolic_3d(const Grid2& surface, const Hyperbolic3dOptions& options) {
       around[patch.index(i, j)] = {patch.step(i, j, 0, -1), patch.step(i, j, 0, 1), patch.step(i, j, 1, -1),
                                    patch.step(i, j, 1, 1)};
   auto average = [&](std::vector<double>& f, double weight) {
+    // A pole's entries extrapolated linearly along each line through it: areas (and so cell
+    // volumes) fall to zero toward a pole, and averaging the ring with the pole's own value would
+    // drive the ring ahead (by 16 % of the distance marched on a sphere).
+    for (const Pole& pole : poles)
+      for (std::size_t b = 0; b < pole.row.size(); ++b)
+        f[pole.row[b]] = std::max(0.0, 2 * f[pole.ring[b]] - f[pole.beyond[b]]);
     for (std::size_t k = 0; k < count; ++k) {
       const auto& n = around[k];
       smoothed[k] = (1 - weight) * f[k] + 0.25 * weight * (f[n[0]] + f[n[1]] + f[n[2]] + f[n[3]]);
@@ -306,6 +411,15 @@ Grid3 hyperbolic_3d(const Grid2& surface, const Hyperbolic3dOptions& options) {
     for (std::size_t i = 0; i < ni; ++i)
       for (std::size_t j = 0; j < nj; ++j) {
         const std::size_t k = patch.index(i, j);
+        if (on_pole[k]) {
+          // Straight along its normal by the requested distance, unsmoothed: a fixed end for
+          // the sweeps (all of its points step alike, so it stays one point).
+          step[k] = rhs[k] = (std::clamp(target - marched[k], 0.8 * ds, 1.25 * ds) / area[k]) * normal[k];
+          asked[k] = internal::norm(step[k]);
+          c_xi[k] = c_eta[k] = M3{};
+          ei_xi[k] = ei_eta[k] = 0.0;
+          continue;
+        }
         const V3 n = normal[k], a = txi[k], b = teta[k];
         const double n2 = area[k] * area[k];
         const V3 s = (volume[k] / n2) * n;  // orthogonal to both tangents, volume-consistent
@@ -367,6 +481,7 @@ Grid3 hyperbolic_3d(const Grid2& surface, const Hyperbolic3dOptions& options) {
     // point steps as far as its inner neighbour (j edges first, then i edges, so that corners take
     // their i-neighbour's corrected step).
     auto fix_edge = [&](std::size_t i, std::size_t j, std::size_t inner, PatchEdge edge) {
+      if (edge == PatchEdge::Pole) return;
       const std::size_t k = patch.index(i, j);
       const int axis = plane_axis(edge);
       if (axis >= 0) {

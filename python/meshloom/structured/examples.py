@@ -101,6 +101,7 @@ ALL = {
     "curved-box": curved_box,
     "pseudo-rectangular": pseudo_rectangular,
     # 3-D hyperbolic marching (hyperbolic_examples.py)
+    "sphere": _hyperbolic.sphere,
     "sphere-band": _hyperbolic.sphere_band,
     "wing": _hyperbolic.wing,
 }

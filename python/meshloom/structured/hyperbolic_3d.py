@@ -13,7 +13,7 @@ from .grid import StructuredGrid
 
 __all__ = ["hyperbolic_3d", "EDGE_CONDITIONS"]
 
-EDGE_CONDITIONS = ("free", "constant-x", "constant-y", "constant-z")
+EDGE_CONDITIONS = ("free", "constant-x", "constant-y", "constant-z", "pole")
 _EDGE_NAMES = ("i_min", "i_max", "j_min", "j_max")
 
 
@@ -42,12 +42,16 @@ def hyperbolic_3d(surface, distances, *, periodic=(False, False), edges="free", 
     edges: condition of each non-periodic edge, as a 4-tuple (i_min, i_max, j_min, j_max), a dict
         with those keys (missing ones are "free") or one string for all: "free" (the edge point
         steps as far as its inner neighbour: along its own surface normal at the wall, turning
-        to the neighbour's direction at the outer layer) or "constant-x", "-y", "-z"
-        (the edge stays on that symmetry plane; its points must lie on one).
+        to the neighbour's direction at the outer layer), "constant-x", "-y", "-z" (the edge
+        stays on that symmetry plane; its points must lie on one) or "pole": the edge is one point
+        (a sphere's or a body of revolution's axis in longitude-latitude order; the other direction
+        must be periodic). The pole marches along its ring's mean normal by exactly the layer
+        distances. A free edge whose points coincide across a periodic direction is a pole.
     dissipation: Chan-Steger smoothing coefficient, as in ``hyperbolic``.
     volume_smoothing: neighbour-averaging passes of the cell volumes per layer.
-    Raises InputError for a bad surface (wrong shape, NaN, zero or parallel tangents: poles and
-    collapsed edges are not supported) and MeshingError naming the layer and cell that would fold.
+    Raises InputError for a bad surface (wrong shape, NaN, zero or parallel tangents, coincident
+    points other than a pole's, a pole across a non-periodic direction) and MeshingError naming
+    the layer and cell that would fold.
     """
     if isinstance(surface, StructuredGrid):
         name = name or surface.name

@@ -1,5 +1,6 @@
-"""Lecture-style cases of 3-D hyperbolic marching: a sphere (as a periodic latitude band and as a
-cube-sphere face) and a tapered, swept NACA 0012 wing marched from a symmetry plane at its root.
+"""Lecture-style cases of 3-D hyperbolic marching: a sphere (whole, its poles marched as a singular
+axis; as a periodic latitude band; as a cube-sphere face) and a tapered, swept NACA 0012 wing
+marched from a symmetry plane at its root.
 
 Each ``*_surface`` function returns the (ni, nj, 3) surface, oriented so that r_i x r_j points
 away from the body; the grid functions march it with ``hyperbolic_3d``.
@@ -13,8 +14,17 @@ from .grid import StructuredGrid
 from .hyperbolic import layer_distances
 from .hyperbolic_3d import hyperbolic_3d
 
-__all__ = ["sphere_band_surface", "cube_sphere_face_surface", "wing_surface", "sphere_band", "cube_sphere_face",
-           "wing"]
+__all__ = ["sphere_surface", "sphere_band_surface", "cube_sphere_face_surface", "wing_surface", "sphere",
+           "sphere_band", "cube_sphere_face", "wing"]
+
+
+def sphere_surface(n_lon: int = 64, n_lat: int = 33, radius: float = 1.0) -> np.ndarray:
+    """The whole sphere in longitude-latitude order: i = longitude (periodic, not repeated), j =
+    latitude from the south pole (j = 0, every point at (0, 0, -radius)) to the north pole."""
+    surface = sphere_band_surface(n_lon, n_lat, 90.0, radius)
+    surface[:, 0] = (0.0, 0.0, -radius)  # exactly one point: cos(90 deg) is 6e-17, not 0
+    surface[:, -1] = (0.0, 0.0, radius)
+    return surface
 
 
 def sphere_band_surface(n_lon: int = 64, n_lat: int = 25, latitude: float = 60.0, radius: float = 1.0) -> np.ndarray:
@@ -52,6 +62,14 @@ def wing_surface(n: int = 121, nj: int = 21, span: float = 2.0, taper: float = 0
     x = offset[None, :] + chord[None, :] * section[:, 0:1]
     y = chord[None, :] * section[:, 1:2]
     return np.stack([x, y, np.broadcast_to(z, x.shape)], axis=-1)
+
+
+def sphere(n_lon: int = 64, n_lat: int = 33, nk: int = 33, first_cell: float = 1e-3,
+           distance: float = 1.0) -> StructuredGrid:
+    """The whole sphere of ``sphere_surface`` marched outward to ``distance``: periodic in i, both
+    j edges poles."""
+    return hyperbolic_3d(sphere_surface(n_lon, n_lat), layer_distances(nk, first_cell, distance),
+                         periodic=(True, False), edges={"j_min": "pole", "j_max": "pole"}, name="sphere")
 
 
 def sphere_band(n_lon: int = 64, n_lat: int = 25, nk: int = 33, first_cell: float = 1e-3,

@@ -112,6 +112,45 @@ def test_smoothing_keeps_a_concave_valley_from_folding(corner_jacobians):
     assert np.allclose(p[20, :, :, 0], 0.0, atol=1e-12) and p[20, 5, -1, 2] > 1.5
 
 
+def test_whole_sphere_marches_through_its_poles(hex_jacobians):
+    d = layer_distances(41, 1e-3, 2.0)
+    g = hx.sphere(64, 33, 41, 1e-3, 2.0)
+    p = g.points
+    assert p.shape == (65, 33, 41, 3) and hex_jacobians(p).min() > 0 and g.quality().folded == 0
+    # Each pole stays one point, on the axis, at exactly each layer distance.
+    for j, sign in ((0, -1.0), (-1, 1.0)):
+        assert np.abs(p[:, j] - p[:1, j]).max() == 0.0
+        assert np.abs(p[0, j, :, :2]).max() < 1e-12
+        assert np.allclose(sign * p[0, j, 1:, 2], 1.0 + d, rtol=1e-12)
+    # Every point within 1.5 % of its layer's distance (the latitude band's own tolerance is 2 %),
+    # the rings next to the poles included: averaging volumes into the pole drove them 16 % ahead.
+    r = np.linalg.norm(p, axis=-1)
+    assert np.abs(r[:, :, 1:] - 1.0 - d).max() < 0.015 * d.max()
+    assert (np.abs(r[:, :, 1:] - 1.0 - d) / d).max() < 0.015
+    # The first layer leaves the sphere along its normal, at the ring next to each pole too.
+    step = p[:, :, 1] - p[:, :, 0]
+    angle = np.arctan2(np.linalg.norm(np.cross(step, p[:, :, 0]), axis=-1), np.einsum("...i,...i->...", step, p[:, :, 0]))
+    assert np.degrees(angle).max() < 1e-8
+
+
+def test_a_collapsed_edge_across_a_periodic_direction_is_a_pole():
+    d = layer_distances(21, 1e-3, 1.0)
+    s = hx.sphere_surface(32, 17)
+    auto = hyperbolic_3d(s, d, periodic=(True, False)).points
+    explicit = hyperbolic_3d(s, d, periodic=(True, False), edges={"j_min": "pole", "j_max": "pole"}).points
+    assert np.array_equal(auto, explicit)
+
+
+@settings(max_examples=8, deadline=None)
+@given(st.floats(0.3, 3.0), st.floats(0.3, 3.0), st.floats(0.3, 3.0))
+def test_ellipsoid_poles_march_unfolded_on_the_axis(a, b, c):
+    """An ellipsoid's poles on the z axis: by the surface's mirror symmetries they stay on it."""
+    s = hx.sphere_surface(48, 25) * np.array([a, b, c])
+    g = hyperbolic_3d(s, layer_distances(31, 1e-3, 2.0), periodic=(True, False))
+    assert g.quality().folded == 0
+    assert np.abs(g.points[0, [0, -1], :, :2]).max() < 1e-9 * max(a, b, c)
+
+
 def test_progress_and_ctrl_c():
     seen = []
     s = hx.sphere_band_surface(16, 9)
@@ -151,10 +190,20 @@ def test_bad_input():
         hyperbolic_3d(np.stack([x, y, np.zeros_like(x)], -1), d)
     with pytest.raises(meshloom.InputError, match="positive"):
         hyperbolic_3d(s, [-0.1, 0.2], periodic=(True, False))
-    # A band closed at a pole: the polar j-line collapses to a point.
-    pole = hx.sphere_band_surface(16, 9, 90.0)
+    # Coincident points other than a whole edge across a periodic direction (a pole).
+    pinched = s.copy()
+    pinched[5, 4] = pinched[6, 4]
     with pytest.raises(meshloom.InputError, match="coincide"):
-        hyperbolic_3d(pole, d, periodic=(True, False))
+        hyperbolic_3d(pinched, d, periodic=(True, False))
+    sphere = hx.sphere_surface(16, 9)
+    with pytest.raises(meshloom.InputError, match="coincide"):  # a collapsed edge, not around a periodic direction
+        hyperbolic_3d(sphere, d)
+    with pytest.raises(meshloom.InputError, match="pole: the surface must be periodic in i"):
+        hyperbolic_3d(sphere, d, edges={"j_min": "pole"})
+    with pytest.raises(meshloom.InputError, match="j_max is a pole, but its points do not coincide"):
+        hyperbolic_3d(s, d, periodic=(True, False), edges={"j_max": "pole"})
+    with pytest.raises(meshloom.InputError, match="pole"):
+        hyperbolic_3d(sphere, d, periodic=(True, False), edges={"i_min": "pole"})  # i is the periodic direction
     with pytest.raises(meshloom.InputError, match="repeat its first"):
         hyperbolic_3d(np.concatenate([s, s[:1]]), d, periodic=(True, False))
     with pytest.raises(meshloom.InputError, match="edge condition"):
@@ -174,7 +223,7 @@ def test_examples_registry_and_cli(tmp_path, corner_jacobians):
     from meshloom.cli import main
     from meshloom.structured.examples import ALL
 
-    assert ALL["sphere-band"] is hx.sphere_band and ALL["wing"] is hx.wing
+    assert ALL["sphere-band"] is hx.sphere_band and ALL["wing"] is hx.wing and ALL["sphere"] is hx.sphere
     target = tmp_path / "sphere.x"
     assert main(["example", "sphere-band", "-o", str(target)]) == 0
     (block,) = io.read_plot3d(target)

@@ -17,10 +17,14 @@
 //
 // Edges of the patch that are not periodic are Free (the edge point steps as far as its inner
 // neighbour, along its own surface normal at the wall, turning linearly with the layer index to
-// the inner neighbour's direction at the outer layer) or lie on a symmetry plane x, y or z = const (the point
-// marches in the plane; its off-plane neighbour is the mirror image of the inner one). Collapsed
-// edges (poles) are not supported: a zero surface normal is an InputError. A sphere is marched as a
-// periodic latitude band or as a cube-sphere face with free or symmetry edges.
+// the inner neighbour's direction at the outer layer), lie on a symmetry plane x, y or z = const
+// (the point marches in the plane; its off-plane neighbour is the mirror image of the inner one),
+// or are a pole: an edge collapsed to one point across a periodic direction (a sphere's or a body
+// of revolution's axis, the surface in longitude-latitude order). A pole has no surface normal of
+// its own: it marches along the area-weighted mean normal of its ring (the next line), by exactly
+// the layer distances, and is a fixed end of the implicit sweeps across it. A free edge whose
+// points coincide across a periodic direction is taken as a pole; any other zero surface normal
+// is an InputError.
 #include <vector>
 
 #include "meshloom/progress.hpp"
@@ -34,6 +38,7 @@ enum class PatchEdge {
   ConstantX,  // stay on the plane x = const (a symmetry plane)
   ConstantY,
   ConstantZ,
+  Pole,       // collapsed to one point; the other direction must be periodic
 };
 
 struct Hyperbolic3dOptions {
