@@ -1,6 +1,6 @@
 """3-D hyperbolic marching benchmark: time and grid points per second for a sphere latitude band
-(periodic in i, free edges in j) and a tapered, swept NACA 0012 wing (periodic around the sections,
-symmetry plane at the root), with the quality figures that matter for marching (folds, wall
+(periodic in i, free edges in j), the whole sphere through its poles (both j edges poles) and a
+tapered, swept NACA 0012 wing (periodic around the sections, symmetry plane at the root), with the quality figures that matter for marching (folds, wall
 orthogonality, first-cell height). Best of 3 runs of the Python call (conversion included).
 
 The issue names no 3-D anchor. Side by side in the same run we time the 2-D hyperbolic marcher on
@@ -40,6 +40,7 @@ def run() -> list[str]:
     cases = [
         ("sphere band 128 x 65, 65 layers", lambda: hyperbolic_3d(
             hx.sphere_band_surface(128, 65), layer_distances(65, 1e-3, 2.0), periodic=(True, False))),
+        ("whole sphere 128 x 65 (two poles), 65 layers", lambda: hx.sphere(128, 65, 65, 1e-3, 2.0)),
         ("wing 240 x 41, 61 layers", lambda: hx.wing(n=240, nj=41, nk=61, first_cell=1e-4, distance=2.0)),
     ]
     lines = ["| case | points | seconds | points/s | folded cells | max wall angle [deg] | first-cell error |",
