@@ -1,7 +1,8 @@
 """3-D hyperbolic marching benchmark: time and grid points per second for a sphere latitude band
 (periodic in i, free edges in j), the whole sphere through its poles (both j edges poles) and a
 tapered, swept NACA 0012 wing (periodic around the sections, symmetry plane at the root), with
-the quality figures that matter for marching (folds, wall orthogonality, first-cell height). Best of 3 runs of the Python call (conversion included).
+the quality figures that matter for marching (folds, wall orthogonality, first-cell height).
+Best of 3 runs of the Python call (conversion included).
 
 The issue names no 3-D anchor. Side by side in the same run we time the 2-D hyperbolic marcher on
 the issue's NACA 0012 350 x 100 C-grid case (meshloom's own 2-D solver, the same scheme one index
