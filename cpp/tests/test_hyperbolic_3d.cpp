@@ -160,7 +160,7 @@ TEST(Hyperbolic3d, WholeSphereMarchesThroughItsPoles) {
         const double* p = g.at(i, j, k);
         EXPECT_EQ(p[0], g.at(0, j, k)[0]);
         EXPECT_NEAR(std::hypot(p[0], p[1]), 0.0, 1e-12);
-        EXPECT_NEAR(std::abs(p[2]), 1.0 + d, 1e-12);
+        EXPECT_NEAR(std::abs(p[2]), 1.0 + d, k == 1 ? 1e-12 : 0.02 * d);  // the first cell exactly
       }
       // The rings beside the poles included (2 %, as a latitude band's layers on this coarse
       // surface; averaging cell volumes into the pole drove them 16 % ahead).

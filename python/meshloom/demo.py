@@ -30,6 +30,7 @@ def _cases():
 
     yield "sphere", [hx.sphere()], "3-D hyperbolic marching from a whole sphere, its poles a singular axis"
     yield "sphere-band", [hx.sphere_band()], "3-D hyperbolic marching from a periodic latitude band of a sphere"
+    yield "ogive-body", [hx.ogive_body()], "3-D hyperbolic marching: ogive-cylinder body, its sharp nose tip a pole"
     yield "wing", [hx.wing()], "3-D hyperbolic marching: tapered swept NACA 0012, symmetry plane at the root"
     yield "elliptic-cube", [ee.elliptic_cube()], "3-D Winslow with P, Q, R from the clustered TFI grid"
     yield "elliptic-cylinder", [ee.elliptic_cylinder()], "3-D Winslow in a cylinder, one block on the wall"

@@ -85,7 +85,7 @@ def test_demo_writes_every_case(tmp_path):
     assert main(["demo", "-o", str(tmp_path)]) == 0
     summary = (tmp_path / "summary.md").read_text()
     grids = ("two-ellipses", "triangle", "annulus", "pseudo-rectangular", "curved-box", "sphere", "sphere-band",
-             "wing", "elliptic-cube", "elliptic-cylinder", "elliptic-sphere", "elliptic-annulus-2d",
+             "ogive-body", "wing", "elliptic-cube", "elliptic-cylinder", "elliptic-sphere", "elliptic-annulus-2d",
              "elliptic-annulus-3d",
              "channel", "naca0012-C", "naca0012-C-elliptic", "naca0012-C-layers", "naca4415-O", "naca0012-blunt-C",
              "naca0012-O", "naca2412-H", "cascade-6412", "cascade-6412-axial", "cascade-6412-O", "cascade-6412-C",

@@ -516,6 +516,38 @@ Grid3 hyperbolic_3d(const Grid2& surface, const Hyperbolic3dOptions& given) {
       marched[k] += scale * h;
       next[k] = r[k] + rhs[k];
     }
+    // A pole's straight step keeps it at exactly the layer's distance, right near the wall; but the
+    // ring around a sharp tip (an ogive's nose) fans out sideways and lags the axis, so further out
+    // the straight pole leaves a spike in the layer (the outer layer met the axis at 39 degrees
+    // instead of 90). There the pole moves, with the layer fraction, to the layer's own smooth
+    // continuation onto the axis: the paraboloid z = z0 - k rho^2 / 2 through its ring and the
+    // next ring (second-order exact on a sphere).
+    for (const Pole& pole : poles) {
+      const std::size_t k0 = pole.row[0];
+      const V3 axis = (1.0 / area[k0]) * normal[k0], straight = next[k0];
+      auto cylindrical = [&](const std::vector<std::size_t>& line, double& z, double& rho) {
+        z = rho = 0;
+        for (std::size_t k : line) {
+          const V3 v = next[k] - straight;
+          const double along = internal::dot(v, axis);
+          z += along, rho += internal::norm(v - along * axis);
+        }
+        z /= double(line.size()), rho /= double(line.size());
+      };
+      double z1, rho1, z2, rho2;
+      cylindrical(pole.ring, z1, rho1);
+      cylindrical(pole.beyond, z2, rho2);
+      if (!(rho2 > rho1 && rho1 > 0)) continue;
+      const double bend = 2 * (z1 - z2) / (rho2 * rho2 - rho1 * rho1);
+      // Never behind its ring, never less than half a step ahead of the last layer.
+      const double shift = std::max(fraction * fraction * std::max(z1 + 0.5 * bend * rho1 * rho1, z1),
+                                    0.5 * ds - internal::dot(rhs[k0], axis));
+      const V3 moved = straight + shift * axis;
+      for (std::size_t k : pole.row) {
+        marched[k] += internal::dot(moved - next[k], axis);
+        next[k] = moved;
+      }
+    }
     // The gain is a trend over the layer, not a per-line correction (see hyperbolic.cpp).
     for (int pass = 0; pass < 4; ++pass) average(gain, 0.5);
 

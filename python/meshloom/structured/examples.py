@@ -103,6 +103,7 @@ ALL = {
     # 3-D hyperbolic marching (hyperbolic_examples.py)
     "sphere": _hyperbolic.sphere,
     "sphere-band": _hyperbolic.sphere_band,
+    "ogive-body": _hyperbolic.ogive_body,
     "wing": _hyperbolic.wing,
 }
 

@@ -1,5 +1,6 @@
 """Lecture-style cases of 3-D hyperbolic marching: a sphere (whole, its poles marched as a singular
-axis; as a periodic latitude band; as a cube-sphere face) and a tapered, swept NACA 0012 wing
+axis; as a periodic latitude band; as a cube-sphere face), a projectile-like body of revolution
+(sharp tangent-ogive nose, cylinder, rounded base: two poles) and a tapered, swept NACA 0012 wing
 marched from a symmetry plane at its root.
 
 Each ``*_surface`` function returns the (ni, nj, 3) surface, oriented so that r_i x r_j points
@@ -14,8 +15,8 @@ from .grid import StructuredGrid
 from .hyperbolic import layer_distances
 from .hyperbolic_3d import hyperbolic_3d
 
-__all__ = ["sphere_surface", "sphere_band_surface", "cube_sphere_face_surface", "wing_surface", "sphere",
-           "sphere_band", "cube_sphere_face", "wing"]
+__all__ = ["sphere_surface", "sphere_band_surface", "cube_sphere_face_surface", "ogive_body_surface", "wing_surface",
+           "sphere", "sphere_band", "cube_sphere_face", "ogive_body", "wing"]
 
 
 def sphere_surface(n_lon: int = 64, n_lat: int = 33, radius: float = 1.0) -> np.ndarray:
@@ -45,6 +46,22 @@ def cube_sphere_face_surface(n: int = 25, radius: float = 1.0) -> np.ndarray:
     return radius * p / np.linalg.norm(p, axis=-1, keepdims=True)
 
 
+def ogive_body_surface(n_around: int = 48, n_along: int = 81, nose: float = 3.0, length: float = 10.0,
+                       radius: float = 0.5) -> np.ndarray:
+    """A body of revolution along x: a tangent-ogive nose ``nose`` long (sharp tip at x = 0), a
+    cylinder of ``radius`` to x = ``length`` and a hemispherical base; i around the axis
+    (periodic, not repeated), j from the nose tip (a pole) to the base's pole, the points clustered
+    toward both (cosine spacing in x). r_i x r_j points out of the body."""
+    x = (length + radius) * 0.5 * (1 - np.cos(np.pi * np.linspace(0.0, 1.0, n_along)))
+    bulge = (radius**2 + nose**2) / (2 * radius)  # the ogive's circular-arc radius
+    r = np.where(x < nose, np.sqrt(np.maximum(bulge**2 - (nose - x) ** 2, 0.0)) - (bulge - radius), radius)
+    r = np.where(x > length, np.sqrt(np.maximum(radius**2 - (x - length) ** 2, 0.0)), r)
+    r[0] = r[-1] = 0.0
+    theta = 2 * np.pi * np.arange(n_around) / n_around
+    return np.stack([np.broadcast_to(x, (n_around, n_along)), np.outer(np.cos(theta), r),
+                     np.outer(np.sin(theta), r)], axis=-1)
+
+
 def wing_surface(n: int = 121, nj: int = 21, span: float = 2.0, taper: float = 0.5, sweep: float = 10.0,
                  code: str = "0012") -> np.ndarray:
     """A NACA wing of root chord 1 standing on the plane z = 0: i runs around each section
@@ -70,6 +87,14 @@ def sphere(n_lon: int = 64, n_lat: int = 33, nk: int = 33, first_cell: float = 1
     j edges poles."""
     return hyperbolic_3d(sphere_surface(n_lon, n_lat), layer_distances(nk, first_cell, distance),
                          periodic=(True, False), edges={"j_min": "pole", "j_max": "pole"}, name="sphere")
+
+
+def ogive_body(n_around: int = 48, n_along: int = 81, nk: int = 41, first_cell: float = 1e-4,
+               distance: float = 5.0) -> StructuredGrid:
+    """The body of ``ogive_body_surface`` marched outward to ``distance``: periodic around the axis,
+    the sharp nose tip and the base's end poles."""
+    return hyperbolic_3d(ogive_body_surface(n_around, n_along), layer_distances(nk, first_cell, distance),
+                         periodic=(True, False), edges={"j_min": "pole", "j_max": "pole"}, name="ogive-body")
 
 
 def sphere_band(n_lon: int = 64, n_lat: int = 25, nk: int = 33, first_cell: float = 1e-3,

@@ -117,11 +117,14 @@ def test_whole_sphere_marches_through_its_poles(hex_jacobians):
     g = hx.sphere(64, 33, 41, 1e-3, 2.0)
     p = g.points
     assert p.shape == (65, 33, 41, 3) and hex_jacobians(p).min() > 0 and g.quality().folded == 0
-    # Each pole stays one point, on the axis, at exactly each layer distance.
+    # Each pole stays one point, on the axis, at the first-cell height exactly and within 1 % of
+    # each layer's distance (further out it follows its layer onto the axis).
     for j, sign in ((0, -1.0), (-1, 1.0)):
         assert np.abs(p[:, j] - p[:1, j]).max() == 0.0
         assert np.abs(p[0, j, :, :2]).max() < 1e-12
-        assert np.allclose(sign * p[0, j, 1:, 2], 1.0 + d, rtol=1e-12)
+        assert sign * p[0, j, 1, 2] == pytest.approx(1.0 + d[0], rel=1e-12)
+        assert np.abs(sign * p[0, j, 1:, 2] - 1.0 - d).max() < 0.01 * d.max()
+        assert (np.abs(sign * p[0, j, 1:, 2] - 1.0 - d) / d).max() < 0.01
     # Every point within 1.5 % of its layer's distance (the latitude band's own tolerance is 2 %),
     # the rings next to the poles included: averaging volumes into the pole drove them 16 % ahead.
     r = np.linalg.norm(p, axis=-1)
@@ -131,6 +134,29 @@ def test_whole_sphere_marches_through_its_poles(hex_jacobians):
     step = p[:, :, 1] - p[:, :, 0]
     angle = np.arctan2(np.linalg.norm(np.cross(step, p[:, :, 0]), axis=-1), np.einsum("...i,...i->...", step, p[:, :, 0]))
     assert np.degrees(angle).max() < 1e-8
+
+
+def test_ogive_body_marches_from_its_sharp_nose_tip(hex_jacobians):
+    """A projectile-like body: the nose tip is a sharp pole (the ogive meets the axis at 19 deg)."""
+    g = hx.ogive_body(48, 81, 41, 1e-4, 5.0)
+    p = g.points
+    d = layer_distances(41, 1e-4, 5.0)
+    assert hex_jacobians(p).min() > 0
+    for j in (0, -1):  # the poles stay one point on the axis, the layer distances apart along it
+        assert np.abs(p[:, j] - p[:1, j]).max() == 0.0 and np.abs(p[0, j, :, 1:]).max() < 1e-8
+    # The first cell exactly ahead of the tip and behind the base; further out the poles follow
+    # their layers (the tip lags up to 6 %, its ring fanning out sideways around it; the base up to 3 %).
+    assert -p[0, 0, 1, 0] == pytest.approx(d[0], rel=1e-12)
+    assert p[0, -1, 1, 0] - 10.5 == pytest.approx(d[0], rel=1e-12)
+    assert np.allclose(-p[0, 0, 1:, 0], d, rtol=0.08) and np.allclose(p[0, -1, 1:, 0] - 10.5, d, rtol=0.04)
+    # The outer layer meets the axis ahead of the tip nearly square: its ring sits 0.31 of its
+    # radius behind the pole (1.3 with the pole marched straight, a spike of 39 degrees off the axis).
+    ring, pole = p[0, 1, -1], p[0, 0, -1]
+    assert ring[0] - pole[0] < 0.4 * np.hypot(ring[1], ring[2])
+    # Off the cylinder (x = 5) the layers are coaxial circles at radius 0.5 + d.
+    mid = np.argmin(np.abs(p[0, :, 0, 0] - 5.0))
+    radius = np.hypot(p[:-1, mid, 1:, 1], p[:-1, mid, 1:, 2])
+    assert np.allclose(radius, 0.5 + d, rtol=0.02) and np.ptp(radius, axis=0).max() < 1e-9
 
 
 def test_a_collapsed_edge_across_a_periodic_direction_is_a_pole():
@@ -224,6 +250,7 @@ def test_examples_registry_and_cli(tmp_path, corner_jacobians):
     from meshloom.structured.examples import ALL
 
     assert ALL["sphere-band"] is hx.sphere_band and ALL["wing"] is hx.wing and ALL["sphere"] is hx.sphere
+    assert ALL["ogive-body"] is hx.ogive_body
     target = tmp_path / "sphere.x"
     assert main(["example", "sphere-band", "-o", str(target)]) == 0
     (block,) = io.read_plot3d(target)
