@@ -1,6 +1,7 @@
 #include <pybind11/stl.h>
 
 #include "convert.hpp"
+#include "meshloom/errors.hpp"
 #include "meshloom/structured/elliptic_3d.hpp"
 
 namespace meshloom::bindings {
@@ -10,7 +11,7 @@ void bind_elliptic_3d(py::module_& m) {
                           int smoothing_passes, double tolerance, int max_iterations, py::object progress,
                           const std::vector<int>& walls, double wall_decay, double first_cell,
                           const std::vector<int>& sliding, bool sliding_edges,
-                          double sliding_margin) {
+                          double sliding_margin, const std::string& wall_mode, int hold_layers) {
     auto grid = to_grid3(initial, "initial grid");
     structured::Elliptic3dOptions o;
     o.periodic = periodic;
@@ -20,6 +21,13 @@ void bind_elliptic_3d(py::module_& m) {
     o.sliding_margin = sliding_margin;
     o.wall_decay = wall_decay;
     o.first_cell = first_cell;
+    if (wall_mode == "hilgenstock-white")
+      o.wall_mode = structured::Elliptic3dWallMode::HilgenstockWhite;
+    else if (wall_mode == "hold")
+      o.wall_mode = structured::Elliptic3dWallMode::Hold;
+    else
+      throw InputError("wall_mode must be 'hilgenstock-white' or 'hold', got '" + wall_mode + "'");
+    o.hold_layers = hold_layers;
     o.interior_control = interior_control;
     o.smoothing_passes = smoothing_passes;
     o.tolerance = tolerance;
@@ -42,17 +50,20 @@ void bind_elliptic_3d(py::module_& m) {
     out["sliding_points"] = r.sliding_points;
     out["sliding_angle_max_deg"] = r.sliding_angle_max_deg;
     out["sliding_edge_points"] = r.sliding_edge_points;
+    out["held_points"] = r.held_points;
     out["points"] = to_numpy(std::move(r.grid));
     return out;
   }, py::arg("initial"), py::arg("periodic"), py::arg("interior_control"), py::arg("smoothing_passes"),
      py::arg("tolerance"), py::arg("max_iterations"), py::arg("progress"), py::arg("walls") = std::vector<int>{},
      py::arg("wall_decay") = 0.4, py::arg("first_cell") = 0.0,
      py::arg("sliding") = std::vector<int>{}, py::arg("sliding_edges") = false,
-     py::arg("sliding_margin") = 0.0,
+     py::arg("sliding_margin") = 0.0, py::arg("wall_mode") = "hilgenstock-white", py::arg("hold_layers") = 1,
      "3-D elliptic (Winslow) solve from a float64 (ni, nj, nk, 3) initial grid (copied); walls: face numbers "
-     "0..5 (i min, i max, j min, j max, k min, k max) under wall control; sliding: face numbers whose points slide on the face; sliding_edges: their edges slide too. Returns a dict with points (float64 "
-     "(ni, nj, nk, 3)), iterations, linear_iterations, residual, initial_residual, converged, wall_points, "
-     "wall_angle_max_deg, first_cell_max_error, sliding_points, sliding_angle_max_deg, sliding_edge_points.");
+     "0..5 (i min, i max, j min, j max, k min, k max) under wall control; sliding: face numbers whose points "
+     "slide on the face; sliding_edges: their edges slide too; wall_mode 'hilgenstock-white' | 'hold' (the "
+     "first hold_layers layers off the walls stay). Returns a dict with points (float64 (ni, nj, nk, 3)), "
+     "iterations, linear_iterations, residual, initial_residual, converged, wall_points, wall_angle_max_deg, "
+     "first_cell_max_error, sliding_points, sliding_angle_max_deg, sliding_edge_points, held_points.");
 }
 
 }  // namespace meshloom::bindings

@@ -4,6 +4,7 @@
 #include <array>
 #include <cmath>
 
+#include "elliptic_3d_cases.hpp"
 #include "meshloom/errors.hpp"
 #include "meshloom/structured/elliptic_3d.hpp"
 #include "meshloom/structured/face_surface.hpp"
@@ -231,4 +232,49 @@ TEST(Elliptic3dSlide, ABadSlidingMarginIsAnInputError) {
   }
   o.sliding_margin = 0.3;
   EXPECT_TRUE(elliptic_3d(g, o).converged);
+}
+
+TEST(Elliptic3dSlide, TheMarginKeepsEverySlidingPointItsShareOfTheIndexDistanceToTheEdges) {
+  // The clamp works in face (edge) index coordinates: a point starting at index a of a direction
+  // with n points stays in [m a, (n - 1) - m (n - 1 - a)]. On x = 0 of the slanted box those are
+  // (n - 1) (y, z), and the foot from the row next to y = 1 (and from its edges' points) lies past
+  // the y = 1 edge, so without a margin the points there run onto it.
+  const std::size_t n = 9;
+  const double last = double(n - 1);
+  const Grid3 g0 = test::slanted_box(n, 1.3);
+  // The smallest share kept of the initial index distance to either end, over the face's points
+  // off its edges (face) and the points of its four edges off the corners (edges).
+  auto kept = [&](const Grid3& g, double& face, double& edges) {
+    auto share = [&](double now, double start) { return std::min(now / start, (last - now) / (last - start)); };
+    face = edges = 1;
+    for (std::size_t j = 0; j < n; ++j)
+      for (std::size_t k = 0; k < n; ++k) {
+        const Vec3 p = point(g, 0, j, k);
+        const double u = p[1] * last, v = p[2] * last;
+        const bool on_j = j == 0 || j == n - 1, on_k = k == 0 || k == n - 1;
+        if (!on_j && !on_k) face = std::min({face, share(u, double(j)), share(v, double(k))});
+        if (on_j && !on_k) edges = std::min(edges, share(v, double(k)));
+        if (on_k && !on_j) edges = std::min(edges, share(u, double(j)));
+      }
+  };
+  Elliptic3dOptions o;
+  o.sliding = {BlockFace::IMin};
+  o.sliding_edges = true;
+  o.sliding_margin = 0.3;
+  const auto r = elliptic_3d(g0, o);
+  ASSERT_TRUE(r.converged);
+  EXPECT_EQ(r.sliding_edge_points, int(4 * (n - 2)));
+  double face = 0, edges = 0;
+  kept(r.grid, face, edges);
+  EXPECT_GE(face, 0.3 - 1e-12);
+  EXPECT_GE(edges, 0.3 - 1e-12);
+  EXPECT_LT(face, 0.3 + 1e-9);  // the clamp acts on the face and on its edges
+  EXPECT_LT(edges, 0.3 + 1e-9);
+  // Without a margin the same points come closer (after 10 iterations; converged they pile up
+  // against the edge in collapsed cells).
+  o.sliding_margin = 0;
+  o.max_iterations = 10;
+  kept(elliptic_3d(g0, o).grid, face, edges);
+  EXPECT_LT(face, 0.3);
+  EXPECT_LT(edges, 0.3);
 }

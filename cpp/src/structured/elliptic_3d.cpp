@@ -236,6 +236,14 @@ Elliptic3dResult elliptic_3d(const Grid3& initial, const Elliptic3dOptions& o) {
   require(std::isfinite(o.sliding_margin) && o.sliding_margin >= 0 && o.sliding_margin < 1,
           "sliding_margin must be in [0, 1)");
   require(std::isfinite(o.first_cell) && o.first_cell >= 0, "first_cell must be >= 0 (0 keeps the initial heights)");
+  const bool hold = o.wall_mode == Elliptic3dWallMode::Hold;
+  require(hold || o.wall_mode == Elliptic3dWallMode::HilgenstockWhite,
+          "wall_mode: unknown mode " + std::to_string(int(o.wall_mode)));
+  require(o.hold_layers >= 1, "hold_layers must be >= 1, got " + std::to_string(o.hold_layers));
+  require(hold || o.hold_layers == 1,
+          "hold_layers is for held walls (wall mode hold); Hilgenstock-White wall control moves the first layer");
+  require(!hold || o.first_cell == 0, "first_cell: held walls keep the initial grid's first cells, so no height "
+                                      "can be asked for (leave first_cell 0 with hold)");
   Solver S;
   S.n = {initial.ni, initial.nj, initial.nk};
   S.periodic = o.periodic;
@@ -274,6 +282,26 @@ Elliptic3dResult elliptic_3d(const Grid3& initial, const Elliptic3dOptions& o) {
     require(!std::binary_search(walls.begin(), walls.end(), w),
             std::string("sliding: face ") + face_names[int(w)] +
                 " is also under wall control (a face either slides or is a wall)");
+  require(!hold || !walls.empty(), "hold: no walls to hold (give the wall faces in walls)");
+  // Held slabs: per direction the layers held off its min and max faces. The unknowns are the
+  // interior box less them, at least one layer thick in every direction.
+  std::array<std::size_t, 3> held_lo{}, held_hi{}, box_first = S.first, box_m = S.m;
+  for (BlockFace w : walls)
+    if (hold) (int(w) % 2 ? held_hi : held_lo)[std::size_t(int(w) / 2)] = std::size_t(o.hold_layers);
+  for (std::size_t d = 0; d < 3; ++d) {
+    require(held_lo[d] + held_hi[d] < S.m[d],
+            "hold_layers " + std::to_string(o.hold_layers) + ": the layers held off the " + names[d] +
+                " wall" + (held_lo[d] && held_hi[d] ? "s" : "") + " leave no free interior layer (" + names[d] +
+                " has " + std::to_string(S.n[d]) + " points, " + std::to_string(3 + held_lo[d] + held_hi[d]) +
+                " needed)");
+    box_first[d] += held_lo[d];
+    box_m[d] -= held_lo[d] + held_hi[d];
+  }
+  auto held = [&](const std::array<std::size_t, 3>& c) {
+    for (std::size_t d = 0; d < 3; ++d)
+      if ((held_lo[d] && c[d] <= held_lo[d]) || (held_hi[d] && c[d] + held_hi[d] >= S.n[d] - 1)) return true;
+    return false;
+  };
   const std::size_t N = S.n[0] * S.n[1] * S.n[2];
   S.p.resize(N);
   double scale = 0;
@@ -307,13 +335,14 @@ Elliptic3dResult elliptic_3d(const Grid3& initial, const Elliptic3dOptions& o) {
                        " (a corner Jacobian of the wrong sign or zero); start from an unfolded grid");
   }
 
-  // Unknowns: the box of interior master points, numbered in tensor order for the multigrid.
+  // Unknowns: the box of interior master points off the held slabs, numbered in tensor order for
+  // the multigrid.
   S.unknown.assign(N, -1);
   std::vector<std::size_t> points;
-  for (std::size_t a = 0; a < S.m[0]; ++a)
-    for (std::size_t b = 0; b < S.m[1]; ++b)
-      for (std::size_t c = 0; c < S.m[2]; ++c) {
-        const std::size_t q = S.at(a + S.first[0], b + S.first[1], c + S.first[2]);
+  for (std::size_t a = 0; a < box_m[0]; ++a)
+    for (std::size_t b = 0; b < box_m[1]; ++b)
+      for (std::size_t c = 0; c < box_m[2]; ++c) {
+        const std::size_t q = S.at(a + box_first[0], b + box_first[1], c + box_first[2]);
         S.unknown[q] = long(points.size());
         points.push_back(q);
       }
@@ -405,6 +434,10 @@ Elliptic3dResult elliptic_3d(const Grid3& initial, const Elliptic3dOptions& o) {
         wall.push_back(std::move(p));
       }
   }
+  // Held walls' lines are only measured (for the result), shared first points included: held,
+  // nothing is iterated for them.
+  std::vector<WallPoint> measured;
+  if (hold) measured.swap(wall);
   // Where two walls meet, a first point belongs to both lines: neither holds it.
   wall.erase(std::remove_if(wall.begin(), wall.end(),
                             [&](const WallPoint& p) { return claims[std::size_t(long(p.c) + p.step)] > 1; }),
@@ -412,7 +445,9 @@ Elliptic3dResult elliptic_3d(const Grid3& initial, const Elliptic3dOptions& o) {
   for (BlockFace w : walls) {  // after the shared points are gone, so a face left with none is told
     const std::size_t d = std::size_t(int(w) / 2);
     const bool at_max = int(w) % 2 == 1;
-    require(std::any_of(wall.begin(), wall.end(), [&](const WallPoint& p) { return p.d == d && (p.step < 0) == at_max; }),
+    const bool any = std::any_of(wall.begin(), wall.end(),
+                                 [&](const WallPoint& p) { return p.d == d && (p.step < 0) == at_max; });
+    require(hold || any,
             std::string("walls: face ") + (at_max ? "max " : "min ") + names[d] +
                 " has no wall point under control (all on edges, corners or first points shared with another wall)");
   }
@@ -431,7 +466,13 @@ Elliptic3dResult elliptic_3d(const Grid3& initial, const Elliptic3dOptions& o) {
   std::vector<Slider> sliders;
   // A sliding point keeps at least `sliding_margin` of its initial index distance from each edge
   // of its face (from each corner on an edge): where the foot lies past an edge it stops there.
+  // A held slab's last layer is such an edge: the points up to it stay.
   const double m = o.sliding_margin;
+  auto bounds = [&](std::size_t e, double at, double& lo, double& hi) {
+    const double first = double(held_lo[e]), last = double(S.n[e] - 1 - held_hi[e]);
+    lo = S.periodic[e] ? -std::numeric_limits<double>::infinity() : first + m * (at - first);
+    hi = S.periodic[e] ? std::numeric_limits<double>::infinity() : last - m * (last - at);
+  };
   for (BlockFace w : sliding) {
     const std::size_t d = std::size_t(int(w) / 2), e1 = (d + 1) % 3, e2 = (d + 2) % 3;
     const bool at_max = int(w) % 2 == 1;
@@ -451,18 +492,15 @@ Elliptic3dResult elliptic_3d(const Grid3& initial, const Elliptic3dOptions& o) {
       for (std::size_t b = S.first[e2]; b < S.first[e2] + S.m[e2]; ++b) {
         c[e1] = a;
         c[e2] = b;
+        if (held(c)) continue;
         Slider sl;
         sl.c = S.at(c[0], c[1], c[2]);
         sl.inner = std::size_t(long(sl.c) + (at_max ? -1 : 1) * stride[d]);
         sl.surface = surfaces.size() - 1;
         sl.u = double(a);
         sl.v = double(b);
-        const double inf = std::numeric_limits<double>::infinity();
-        const double ua = double(a), vb = double(b), mu = double(S.n[e1] - 1), mv = double(S.n[e2] - 1);
-        sl.u_min = S.periodic[e1] ? -inf : m * ua;
-        sl.u_max = S.periodic[e1] ? inf : mu - m * (mu - ua);
-        sl.v_min = S.periodic[e2] ? -inf : m * vb;
-        sl.v_max = S.periodic[e2] ? inf : mv - m * (mv - vb);
+        bounds(e1, sl.u, sl.u_min, sl.u_max);
+        bounds(e2, sl.v, sl.v_min, sl.v_max);
         const Vec3 du = sub(surface.point(sl.u + 1, sl.v), surface.point(sl.u - 1, sl.v));
         const Vec3 dv = sub(surface.point(sl.u, sl.v + 1), surface.point(sl.u, sl.v - 1));
         sl.hu = 0.5 * std::sqrt(dot(du, du));
@@ -508,15 +546,13 @@ Elliptic3dResult elliptic_3d(const Grid3& initial, const Elliptic3dOptions& o) {
         const long inward = slide1 && slide2 ? in1 + in2 : (slide1 ? in2 : in1);
         for (std::size_t a = S.first[e]; a < S.first[e] + S.m[e]; ++a) {
           c[e] = a;
+          if (held(c)) continue;
           EdgeSlider es;
           es.c = S.at(c[0], c[1], c[2]);
           es.inner = std::size_t(long(es.c) + inward);
           es.curve = curves.size() - 1;
           es.t = double(a);
-          const double inf = std::numeric_limits<double>::infinity();
-          const double ta = double(a), mt = double(S.n[e] - 1);
-          es.t_min = S.periodic[e] ? -inf : m * ta;
-          es.t_max = S.periodic[e] ? inf : mt - m * (mt - ta);
+          bounds(e, es.t, es.t_min, es.t_max);
           const Vec3 dt = sub(curves.back().point(es.t + 1), curves.back().point(es.t - 1));
           es.h = 0.5 * std::sqrt(dot(dt, dt));
           require(es.h > 0, "sliding edges: coincident points on the edge next to " + cell_text(c));
@@ -667,7 +703,7 @@ Elliptic3dResult elliptic_3d(const Grid3& initial, const Elliptic3dOptions& o) {
     }
     internal::BoxMultigrid::Matrix A{long(n), long(n)};
     A.setFromTriplets(triplets.begin(), triplets.end());
-    mg.setup(std::move(A), S.m, S.periodic);
+    mg.setup(std::move(A), box_m, S.periodic);
   };
 
   Elliptic3dResult result;
@@ -852,7 +888,8 @@ Elliptic3dResult elliptic_3d(const Grid3& initial, const Elliptic3dOptions& o) {
   result.iterations = it;
   result.residual = res;
   result.converged = res < o.tolerance;
-  result.wall_points = int(nw);
+  result.wall_points = int(hold ? measured.size() : nw);
+  result.held_points = int(S.m[0] * S.m[1] * S.m[2] - n);  // interior master points that are no unknowns
   result.sliding_points = int(ns);
   result.sliding_edge_points = int(ne);
   for (const auto& sl : sliders) {
@@ -860,7 +897,7 @@ Elliptic3dResult elliptic_3d(const Grid3& initial, const Elliptic3dOptions& o) {
     const double h = std::abs(dot(edge, nrm)), lean = std::sqrt(std::max(0.0, dot(edge, edge) - h * h));
     result.sliding_angle_max_deg = std::max(result.sliding_angle_max_deg, std::atan2(lean, h) * 180 / M_PI);
   }
-  for (const auto& p : wall) {
+  for (const auto& p : hold ? measured : wall) {
     const Vec3 v = first_edge(p);
     const double h = dot(v, p.normal);
     const Vec3 lean{v[0] - h * p.normal[0], v[1] - h * p.normal[1], v[2] - h * p.normal[2]};

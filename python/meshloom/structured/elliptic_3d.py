@@ -4,7 +4,8 @@ Solves sum_ij G_ij r_{xi^i xi^j} + sum_i G_ii P_i r_{xi^i} = 0 (G_ij = J^2 g^ij,
 cofactors; P_i = P, Q, R) from an initial grid, with the control functions taken from that grid
 (``control="initial"``) or zero (``"none"``, plain Winslow), periodic directions for branch cuts,
 fixed or sliding boundary faces and, on chosen wall faces, Hilgenstock-White wall control (grid lines
-normal to the wall, a requested first-cell height). See cpp/include/meshloom/structured/elliptic_3d.hpp.
+normal to the wall, a requested first-cell height) or the initial grid's first layers held as
+they are (``wall_control="hold"``: a hyperbolic boundary layer kept exactly, the rest smoothed). See cpp/include/meshloom/structured/elliptic_3d.hpp.
 """
 from __future__ import annotations
 
@@ -21,6 +22,7 @@ from .grid import StructuredGrid
 __all__ = ["Elliptic3DResult", "elliptic_3d"]
 
 CONTROLS = ("initial", "none")
+WALL_CONTROLS = ("hilgenstock-white", "hold")
 FACES = ("imin", "imax", "jmin", "jmax", "kmin", "kmax")  # the order of meshloom::structured::BlockFace
 
 
@@ -38,6 +40,7 @@ class Elliptic3DResult:
     sliding_points: int = 0            # points on sliding faces, all faces together
     sliding_angle_max_deg: float = 0.0  # largest angle of a sliding point's edge inward off the face normal
     sliding_edge_points: int = 0       # points on sliding edges, all edges together
+    held_points: int = 0               # wall_control "hold": interior points kept where the initial grid has them
 
 
 def _faces(walls, label: str = "walls") -> list[int]:
@@ -55,7 +58,8 @@ def _faces(walls, label: str = "walls") -> list[int]:
 def elliptic_3d(grid, *, periodic=(False, False, False), control: str = "initial", smoothing_passes: int = 5,
                 tolerance: float = 1e-8, max_iterations: int = 200, walls=(), first_cell: float = 0.0,
                 wall_decay: float = 0.4, sliding=(), sliding_edges: bool = False,
-                sliding_margin: float = 0.0, progress: ProgressArg = None) -> Elliptic3DResult:
+                sliding_margin: float = 0.0, wall_control: str = "hilgenstock-white", hold_layers: int = 1,
+                progress: ProgressArg = None) -> Elliptic3DResult:
     """Solve the 3-D elliptic grid equations from ``grid`` (a StructuredGrid or float64
     (ni, nj, nk, 3) array); boundary points stay where they are.
 
@@ -69,6 +73,15 @@ def elliptic_3d(grid, *, periodic=(False, False, False), control: str = "initial
         (0 keeps the initial grid's heights); the corrections decay as exp(-wall_decay (l - 1)) with
         l the index off the wall. Points on a face's edges, where two walls meet, or where the wall
         turns by more than 60 degrees are left to the interior equations.
+    wall_control: "hilgenstock-white" (the default) controls the walls as above; "hold" keeps the
+        first ``hold_layers`` interior layers off each wall face exactly where ``grid`` has them (a
+        hyperbolic boundary layer keeps its first-cell heights and angles bit for bit) and solves the
+        rest with the interior control. Where two held walls meet both slabs are held; sliding points
+        inside a held slab stay too (the slab's last layer is a fixed edge of the sliding face).
+        ``wall_angle_max_deg`` and ``first_cell_max_error`` (0) then report the held first cells;
+        ``first_cell`` must stay 0 and ``wall_decay`` is not used.
+    hold_layers: layers held off each wall face under "hold" (>= 1, leaving at least one free
+        interior layer between opposite held walls); only with "hold".
     sliding: faces (same names as ``walls``, none of them a wall or a periodic direction's face)
         whose points off the face's edges slide on the initial face (its bilinear quads) to the foot
         of the perpendicular from their interior neighbour, so grid lines meet the face at 90
@@ -88,8 +101,9 @@ def elliptic_3d(grid, *, periodic=(False, False, False), control: str = "initial
     wall targets reached). Raises InputError for a folded initial grid, fewer than 3 points in a
     direction (4 if periodic), unknown or repeated faces, a wall or sliding face on a periodic
     direction, a face both sliding and a wall, a negative first_cell or wall_decay, a non-boolean
-    sliding_edges or a sliding_margin outside [0, 1); MeshingError if the iteration cannot avoid
-    folding a cell.
+    sliding_edges or a sliding_margin outside [0, 1), an unknown wall_control, "hold" without walls
+    or with a first_cell, a hold_layers below 1, too large for the grid or given without "hold";
+    MeshingError if the iteration cannot avoid folding a cell.
     """
     points = grid.points if isinstance(grid, StructuredGrid) else grid
     name = grid.name if isinstance(grid, StructuredGrid) else "elliptic-3d"
@@ -112,12 +126,19 @@ def elliptic_3d(grid, *, periodic=(False, False, False), control: str = "initial
     if not slides and (sliding_edges or margin > 0):
         raise InputError("sliding_edges and sliding_margin act on sliding faces: give them with sliding=...")
     decay, first = non_negative_number(wall_decay, "wall_decay"), non_negative_number(first_cell, "first_cell")
+    if not isinstance(wall_control, str) or wall_control not in WALL_CONTROLS:
+        raise InputError(f"wall_control must be one of {', '.join(WALL_CONTROLS)}, got {wall_control!r}")
+    if (isinstance(hold_layers, bool) or not isinstance(hold_layers, (int, np.integer))
+            or abs(hold_layers) >= 2 ** 31):
+        raise InputError(f"hold_layers must be an integer below 2**31 (layers held off each wall), "
+                         f"got {hold_layers!r}")
     with progress_callback(progress, int(np.prod(np.shape(points)[:3]))) as callback:
         out = _s.elliptic_3d(points, [bool(f) for f in flags], control == "initial", int(smoothing_passes),
                              float(tolerance), int(max_iterations), callback, faces, decay, first, slides,
-                             bool(sliding_edges), margin)
+                             bool(sliding_edges), margin, wall_control, int(hold_layers))
     return Elliptic3DResult(StructuredGrid(out["points"], name=name), int(out["iterations"]), float(out["residual"]),
                             bool(out["converged"]), float(out["initial_residual"]), int(out["linear_iterations"]),
                             int(out["wall_points"]), float(out["wall_angle_max_deg"]),
                             float(out["first_cell_max_error"]), int(out["sliding_points"]),
-                            float(out["sliding_angle_max_deg"]), int(out["sliding_edge_points"]))
+                            float(out["sliding_angle_max_deg"]), int(out["sliding_edge_points"]),
+                            int(out["held_points"]))

@@ -24,6 +24,8 @@ Cases for sliding faces (``elliptic_3d(..., sliding=...)``), in ``SLIDING_CASES`
 
 ``first_cells`` measures what wall control holds: per interior point of a wall face, the angle of
 its first cell's edge off the face's discrete normal and the first-cell height along it.
+``line_turns`` measures kinks: per point the largest turn of a grid line through it (how far
+``wall_control="hold"`` smooths the field beyond its held layers).
 ``plot_wall_cases`` draws a section of each case near its wall, before and after the solve.
 """
 from __future__ import annotations
@@ -36,8 +38,8 @@ from .hyperbolic import layer_distances
 from .hyperbolic_3d import hyperbolic_3d
 from .stretching import tanh_one_sided
 
-__all__ = ["twisted_shell", "sheared_annulus", "perturbed_bump", "first_cells", "plot_wall_cases", "CASES",
-           "sheared_box", "sheared_sector", "SLIDING_CASES", "plot_sliding_cases"]
+__all__ = ["twisted_shell", "sheared_annulus", "perturbed_bump", "first_cells", "line_turns", "plot_wall_cases",
+           "CASES", "sheared_box", "sheared_sector", "SLIDING_CASES", "plot_sliding_cases"]
 
 
 def twisted_shell(n: int = 17, nk: int = 17, first_cell: float = 0.02, twist: float = 0.6,
@@ -114,6 +116,33 @@ def first_cells(points, face: str = "kmin", periodic=(False, False, False)) -> d
     height = (normal * edge).sum(-1)
     angle = np.degrees(np.arccos(np.clip(height / np.linalg.norm(edge, axis=-1), -1, 1)))
     return {"angle_deg": angle, "height": height}
+
+
+def line_turns(points, periodic=(False, False, False)) -> np.ndarray:
+    """(ni, nj, nk) float64: per point the largest angle (degrees) between the two edges of a grid
+    line through it, over the three index directions. A line's end points have no turn along it
+    (0 there); along a periodic direction (planes 0 and n - 1 the same points) the cut is a point of
+    the line like any other."""
+    p = np.asarray(points, float)
+    turns = np.zeros(p.shape[:3])
+    for axis in range(3):
+        if periodic[axis]:
+            core = np.take(p, range(p.shape[axis] - 1), axis=axis)
+            before, after = np.roll(core, 1, axis=axis), np.roll(core, -1, axis=axis)
+        else:
+            core = np.take(p, range(1, p.shape[axis] - 1), axis=axis)
+            before = np.take(p, range(p.shape[axis] - 2), axis=axis)
+            after = np.take(p, range(2, p.shape[axis]), axis=axis)
+        a, b = core - before, after - core
+        cosine = (a * b).sum(-1) / (np.linalg.norm(a, axis=-1) * np.linalg.norm(b, axis=-1))
+        angle = np.degrees(np.arccos(np.clip(cosine, -1, 1)))
+        if periodic[axis]:
+            angle = np.concatenate([angle, np.take(angle, [0], axis=axis)], axis=axis)
+        else:
+            end = np.zeros_like(np.take(angle, [0], axis=axis))
+            angle = np.concatenate([end, angle, end], axis=axis)
+        turns = np.maximum(turns, angle)
+    return turns
 
 
 # name: (initial grid builder, wall face, periodic flags, requested first cell)

@@ -237,3 +237,56 @@ def test_the_annulus_with_two_walls_at_their_initial_heights_converges_only_with
     # Walls' points off their edges stay.
     np.testing.assert_array_equal(p[:, 0, 1:-1], p0[:, 0, 1:-1])
     np.testing.assert_array_equal(p[:, 1:-1, 0], p0[:, 1:-1, 0])
+
+
+def _slanted_box(n, s):
+    """0 <= x <= 1, s x <= y <= 1 + s x, 0 <= z <= 1 on a uniform lattice: x = 0 is the unit square's
+    lattice (face coordinates (n - 1) (y, z)) and from its row next to y = 1 the foot of the
+    perpendicular lies (s - 1) index steps past that edge."""
+    a = np.linspace(0, 1, n)
+    X, Y, Z = np.meshgrid(a, a, a, indexing="ij")
+    return np.stack([X, Y + s * X, Z], axis=-1)
+
+
+def _kept(face, n):
+    """Per sliding point of the x = 0 face its smallest share kept of the initial index distance to
+    either end of each of its directions (the clamp's guarantee): the face's points off its edges,
+    then its edges' points off the corners."""
+    last = n - 1
+    u, v = face[..., 1] * last, face[..., 2] * last
+    a, b = np.meshgrid(np.arange(n), np.arange(n), indexing="ij")
+    with np.errstate(divide="ignore", invalid="ignore"):
+        su, sv = np.minimum(u / a, (last - u) / (last - a)), np.minimum(v / b, (last - v) / (last - b))
+    inner = (slice(1, -1), slice(1, -1))
+    edges = np.concatenate([sv[0, 1:-1], sv[-1, 1:-1], su[1:-1, 0], su[1:-1, -1]])
+    return np.minimum(su, sv)[inner], edges
+
+
+def test_sliding_margin_keeps_every_sliding_point_its_share_of_the_distance_to_the_edges(corner_jacobians):
+    n, m = 9, 0.3
+    p0 = _slanted_box(n, 1.3)
+    kw = dict(sliding="imin", sliding_edges=True)
+    r = elliptic_3d(p0, sliding_margin=m, **kw)
+    assert r.converged and r.sliding_edge_points == 4 * (n - 2)
+    assert (corner_jacobians(r.grid.points) > 0).all()
+    face, edges = _kept(r.grid.points[0], n)
+    assert face.min() >= m - 1e-12 and edges.min() >= m - 1e-12
+    assert face.min() < m + 1e-9 and edges.min() < m + 1e-9  # the clamp acts on both
+    # Without the margin the same points come closer (after 10 iterations; converged they pile up
+    # against the edge in collapsed cells).
+    free = elliptic_3d(p0, sliding_margin=0.0, max_iterations=10, **kw)
+    face, edges = _kept(free.grid.points[0], n)
+    assert face.min() < m and edges.min() < m
+
+
+def test_a_held_slab_is_a_fixed_edge_of_a_sliding_face_for_the_margin():
+    n, m, layers = 9, 0.3, 2
+    p0 = _slanted_box(n, 1.3)
+    r = elliptic_3d(p0, walls="jmax", wall_control="hold", hold_layers=layers, sliding="imin", sliding_margin=m,
+                    max_iterations=300)
+    assert r.converged
+    top = n - 1 - layers  # the held slab's last layer: rows j >= top stay
+    np.testing.assert_array_equal(r.grid.points[:, top:], p0[:, top:])
+    u = r.grid.points[0, 1:top, 1:-1, 1] * (n - 1)
+    kept = (top - u) / (top - np.arange(1, top))[:, None]
+    assert kept.min() >= m - 1e-12 and kept.min() < m + 1e-9

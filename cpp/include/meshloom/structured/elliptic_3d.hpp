@@ -22,6 +22,14 @@
 //    equations converge to `tolerance`. Left out: wall points whose first point is also another
 //    wall's (edges where two walls meet), on a face's edge, or where the wall turns by more than
 //    60 degrees (no normal to hold a line to).
+//  - Hold (`Elliptic3dWallMode::Hold`): the first `hold_layers` interior layers off each wall face
+//    stay where the initial grid has them (Dirichlet), so a hyperbolic boundary layer keeps its
+//    first-cell heights and its angles off the wall exactly while the rest is solved. Nothing is
+//    iterated for them: the unknowns are the interior box less the held slabs (the multigrid's box
+//    just shrinks). Where two held walls meet, both slabs are held (the initial grid already joins
+//    them; nothing is shared or dropped, unlike under wall control). Points of sliding faces and
+//    edges inside a held slab stay too, so the held cells are the initial ones; the slab's last
+//    layer is then a fixed edge of the sliding face (`sliding_margin` counts from it).
 //  - Sliding faces: a chosen face's points off its edges move on the initial face's surface (its
 //    bilinear quads, face_surface.hpp) to the foot of the perpendicular from their interior
 //    neighbour, so the grid lines meet the face at 90 degrees; their continuous face coordinates
@@ -67,14 +75,20 @@ namespace meshloom::structured {
 // The six boundary faces of a block: i = 0, i = ni-1, j = 0, j = nj-1, k = 0, k = nk-1.
 enum class BlockFace { IMin, IMax, JMin, JMax, KMin, KMax };
 
+// What a wall face's first layers are held to: Hilgenstock-White wall control (lines normal to the
+// wall at `first_cell`), or the initial grid's layers kept as they are.
+enum class Elliptic3dWallMode { HilgenstockWhite, Hold };
+
 struct Elliptic3dOptions {
   std::array<bool, 3> periodic{false, false, false};  // index d: planes 0 and n_d - 1 coincide
-  std::vector<BlockFace> walls;  // faces under wall control (none by default)
+  std::vector<BlockFace> walls;  // faces under wall control, or held (none by default)
   std::vector<BlockFace> sliding;  // faces whose points slide on the face (none by default)
   bool sliding_edges = false;      // also slide the edges next to a sliding face along their polyline
   double sliding_margin = 0;       // fraction of its initial index distance a sliding point keeps from its face's edges
   double wall_decay = 0.4;       // decay rate per index step of the wall corrections into the field
   double first_cell = 0;         // requested first-cell height on every wall (0 keeps the initial grid's)
+  Elliptic3dWallMode wall_mode = Elliptic3dWallMode::HilgenstockWhite;
+  int hold_layers = 1;           // Hold: interior layers kept off each wall face (>= 1)
   bool interior_control = true;  // false: P = Q = R = 0 (plain Winslow)
   int smoothing_passes = 5;      // smoothing of the interior control functions
   // Converged when every point satisfies its equations to `tolerance` of its local cell size: the
@@ -97,14 +111,16 @@ struct Elliptic3dResult {
   int sliding_points = 0;           // points on sliding faces, all faces together
   double sliding_angle_max_deg = 0; // largest angle of a sliding point's edge inward off the face normal
   int sliding_edge_points = 0;      // points on sliding edges, all edges together
+  int held_points = 0;              // Hold: interior points kept where the initial grid has them
 };
 
 // InputError for fewer than 3 points in a direction (4 in a periodic one), non-finite
 // coordinates, bad options (a wall on a periodic direction's face, a face listed twice, opposite
 // walls less than 4 points apart; a sliding face listed twice, on a periodic direction or also a
-// wall), periodic planes that do not coincide, or a folded initial grid (a
-// cell corner with a non-positive Jacobian relative to the grid's orientation); MeshingError if
-// the iteration cannot avoid folding a cell.
+// wall; Hold without walls, with a first_cell or with hold_layers < 1 or leaving no free interior
+// layer, hold_layers other than 1 without Hold), periodic planes that do not coincide, or a folded
+// initial grid (a cell corner with a non-positive Jacobian relative to the grid's orientation);
+// MeshingError if the iteration cannot avoid folding a cell.
 Elliptic3dResult elliptic_3d(const Grid3& initial, const Elliptic3dOptions& options = {});
 
 }  // namespace meshloom::structured
