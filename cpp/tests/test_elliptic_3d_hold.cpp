@@ -124,6 +124,20 @@ TEST(Elliptic3dHold, TwoHeldWallsMeetingAtAnEdgeKeepBothSlabs) {
   EXPECT_EQ(o.held_points, 6 * 7 * 7);
 }
 
+TEST(Elliptic3dHold, TheShellsOuterWallHeldConvergesWhereWallControlFolds) {
+  // Squaring the lines to r = 3 next to the fixed, twisted side edges folds the corner cells;
+  // held, the outer wall keeps its initial first cells and the field between converges.
+  const Grid3 g0 = twisted_shell(17, 17);
+  Elliptic3dOptions hw;
+  hw.walls = {BlockFace::KMax};
+  hw.max_iterations = 300;
+  EXPECT_THROW(elliptic_3d(g0, hw), MeshingError);
+  const auto r = elliptic_3d(g0, hold({BlockFace::KMax}));
+  EXPECT_TRUE(r.converged);
+  EXPECT_TRUE(same_slab(r.grid, g0, 2, 15, 16));
+  EXPECT_GT(min_corner_jacobian(r.grid), 0);
+}
+
 TEST(Elliptic3dHold, SlidingFacesAndEdgesDoNotMoveTheHeldSlab) {
   const Grid3 g0 = twisted_shell(17, 17);
   auto o = hold({BlockFace::KMin});

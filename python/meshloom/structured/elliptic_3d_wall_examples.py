@@ -58,10 +58,12 @@ def twisted_shell(n: int = 17, nk: int = 17, first_cell: float = 0.02, twist: fl
 
 
 def sheared_annulus(ni: int = 33, nj: int = 17, nk: int = 9, first_cell: float = 0.02,
-                    shear: float = 0.4) -> np.ndarray:
+                    shear: float = 0.4, first_z: float = 0.0) -> np.ndarray:
     """(ni, nj, nk, 3) points of the sheared annulus, clockwise in i so that the block is
-    right-handed; the first and last i-planes are the same points (its periodic cut)."""
-    u, s, z = np.linspace(0, 1, ni), tanh_one_sided(nj, first_cell / 2), np.linspace(0, 1, nk)
+    right-handed; the first and last i-planes are the same points (its periodic cut). z is uniform,
+    or clustered to z = 0 with a first spacing ``first_z`` if that is > 0."""
+    z = tanh_one_sided(nk, first_z) if first_z > 0 else np.linspace(0, 1, nk)
+    u, s = np.linspace(0, 1, ni), tanh_one_sided(nj, first_cell / 2)
     U, S, Z = np.meshgrid(u, s, z, indexing="ij")
     T = -2 * np.pi * U + shear * 4 * S * (1 - S) * (1 + 0.5 * np.sin(np.pi * Z))
     R = 1 + 2 * S

@@ -140,3 +140,19 @@ def test_two_walls_meeting_at_an_edge_leave_the_edge_line_out(corner_jacobians):
     imin = wx.first_cells(r.grid.points, "imin")["angle_deg"]
     assert kmin[1:].max() < 0.5 and imin[:, 1:].max() < 0.5  # away from the shared edge line
     assert r.wall_angle_max_deg < 0.5
+
+
+def test_two_walls_at_a_first_cell_their_shared_edge_already_has_converge(corner_jacobians):
+    # The annulus' jmin and kmin walls asked for 0.03: from z uniform (kmin's first cell 0.125, the
+    # jmin wall's fixed points 0.125 apart along the shared edge) the edge cells collapse; from z
+    # clustered to kmin at 0.03 (the jmin wall's points there 0.03 apart) it converges unfolded.
+    kw = dict(periodic=(True, False, False), walls=("jmin", "kmin"), first_cell=0.03, max_iterations=300)
+    with pytest.raises(meshloom.MeshingError, match="folded"):
+        elliptic_3d(wx.sheared_annulus(), **kw)
+    p0 = wx.sheared_annulus(first_z=0.03)
+    np.testing.assert_allclose(p0[0, 0, 1, 2], 0.03)
+    assert np.all(np.diff(p0[..., 2], axis=2) > 0)
+    r = elliptic_3d(p0, **kw)
+    assert r.converged and r.residual < 1e-8
+    assert r.wall_angle_max_deg < 0.5 and r.first_cell_max_error < 1e-2
+    assert (corner_jacobians(r.grid.points) > 0).all()

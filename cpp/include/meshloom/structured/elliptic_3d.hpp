@@ -56,7 +56,9 @@
 //    edges at 35 and 135 degrees, 55 and 130 at r = 1; the corners stay and the wall's lines
 //    square to r = 3 next to them fold the corner cells) and the annulus asked for a
 //    0.03 first cell on both walls (kmin's 0.125 -> 0.03 fights the jmin wall's fixed points 0.125
-//    apart: the cells along the walls' shared edge collapse, with fixed faces too).
+//    apart: the cells along the walls' shared edge collapse, with fixed faces too; from an initial
+//    grid whose jmin wall already has 0.03 along that edge, z clustered to kmin, it converges).
+//    Held walls (Hold) keep their first cells and so do not fight: the shell held at kmax converges.
 //  - All other boundary points stay fixed.
 // Picard iteration with Anderson acceleration: the coefficients are frozen at the current grid and
 // the linear system (one operator for x, y and z) is solved by BiCGSTAB preconditioned with a
