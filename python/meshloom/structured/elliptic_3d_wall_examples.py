@@ -26,7 +26,8 @@ Cases for sliding faces (``elliptic_3d(..., sliding=...)``), in ``SLIDING_CASES`
 its first cell's edge off the face's discrete normal and the first-cell height along it.
 ``line_turns`` measures kinks: per point the largest turn of a grid line through it (how far
 ``wall_control="hold"`` smooths the field beyond its held layers).
-``plot_wall_cases`` draws a section of each case near its wall, before and after the solve.
+``plot_wall_cases`` draws a section of each case near its wall, before and after the solve;
+``plot_hold_cases`` the same sections held (``wall_control="hold"``) and under wall control.
 """
 from __future__ import annotations
 
@@ -39,7 +40,7 @@ from .hyperbolic_3d import hyperbolic_3d
 from .stretching import tanh_one_sided
 
 __all__ = ["twisted_shell", "sheared_annulus", "perturbed_bump", "first_cells", "line_turns", "plot_wall_cases",
-           "CASES", "sheared_box", "sheared_sector", "SLIDING_CASES", "plot_sliding_cases"]
+           "plot_hold_cases", "CASES", "sheared_box", "sheared_sector", "SLIDING_CASES", "plot_sliding_cases"]
 
 
 def twisted_shell(n: int = 17, nk: int = 17, first_cell: float = 0.02, twist: float = 0.6,
@@ -185,6 +186,38 @@ def plot_wall_cases(path: str | Path, layers: int = 8) -> Path:
             _draw_section(axes[row, col], cut(p)[:, :layers + 1], (a, b),
                           f"{name}, {label}: wall angle <= {m['angle_deg'].max():.2f} deg, "
                           f"first cell off by <= {100 * error:.1f} %")
+    return _save(fig, path)
+
+
+def plot_hold_cases(path: str | Path, layers: int = 8) -> Path:
+    """Write a PNG: per case of ``CASES`` a section of the first ``layers`` layers off the wall, the
+    initial grid (left), the grid after ``elliptic_3d`` with that wall held one layer deep
+    (``wall_control="hold"``, middle) and under wall control at the initial heights (right), titled
+    with the largest wall angle and the largest line turn at the points the held solve moves."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    from .elliptic_3d import elliptic_3d
+
+    fig, axes = plt.subplots(len(CASES), 3, figsize=(15, 4 * len(CASES)))
+    for row, (name, (build, face, periodic, _)) in enumerate(CASES.items()):
+        p0 = build()
+        held = elliptic_3d(p0, periodic=periodic, walls={face}, wall_control="hold", max_iterations=300)
+        controlled = elliptic_3d(p0, periodic=periodic, walls={face}, max_iterations=300)
+        axis = _FACES[face][0]
+        solved = np.zeros(p0.shape[:3], bool)
+        keep = [slice(0, -1) if periodic[a] else slice(1, -1) for a in range(3)]
+        keep[axis] = slice(2, -1)
+        solved[tuple(keep)] = True
+        cut, (a, b) = _SECTIONS[name]
+        for col, (p, label) in enumerate(((p0, "initial"), (held.grid.points, "held"),
+                                          (controlled.grid.points, "wall control"))):
+            turn = line_turns(p, periodic)[solved].max()
+            _draw_section(axes[row, col], cut(p)[:, :layers + 1], (a, b),
+                          f"{name}, {label}: wall angle <= {first_cells(p, face, periodic)['angle_deg'].max():.1f} "
+                          f"deg, line turn <= {turn:.1f} deg")
     return _save(fig, path)
 
 

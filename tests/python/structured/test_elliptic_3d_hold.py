@@ -127,3 +127,9 @@ def test_line_turns_measures_a_known_kink_and_a_ring():
     open_ring = wx.line_turns(ring)  # not periodic: the cut's points are the lines' ends
     assert open_ring[0].max() == 0 == open_ring[-1].max()
     np.testing.assert_allclose(open_ring[1:-1], 30, atol=1e-9)
+
+
+def test_plot_hold_cases_writes_a_picture(tmp_path):
+    path = wx.plot_hold_cases(tmp_path / "hold.png", layers=4)
+    assert path.exists() and path.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+    assert path.stat().st_size > 20_000  # three rows of grid lines, not an empty canvas
