@@ -151,7 +151,8 @@ TEST(Elliptic3dHold, SlidingFacesAndEdgesDoNotMoveTheHeldSlab) {
   EXPECT_EQ(r.sliding_points, 4 * 15 * 14);     // off the held layer
   double side_moved = 0;
   for (std::size_t j = 1; j < 16; ++j)
-    for (std::size_t k = 2; k < 16; ++k) side_moved = std::max(side_moved, norm(minus(point(r.grid, 0, j, k), point(g0, 0, j, k))));
+    for (std::size_t k = 2; k < 16; ++k)
+      side_moved = std::max(side_moved, norm(minus(point(r.grid, 0, j, k), point(g0, 0, j, k))));
   EXPECT_GT(side_moved, 1e-3);
 }
 

@@ -5,7 +5,8 @@ cofactors; P_i = P, Q, R) from an initial grid, with the control functions taken
 (``control="initial"``) or zero (``"none"``, plain Winslow), periodic directions for branch cuts,
 fixed or sliding boundary faces and, on chosen wall faces, Hilgenstock-White wall control (grid lines
 normal to the wall, a requested first-cell height) or the initial grid's first layers held as
-they are (``wall_control="hold"``: a hyperbolic boundary layer kept exactly, the rest smoothed). See cpp/include/meshloom/structured/elliptic_3d.hpp.
+they are (``wall_control="hold"``: a hyperbolic boundary layer kept exactly, the rest smoothed).
+See cpp/include/meshloom/structured/elliptic_3d.hpp.
 """
 from __future__ import annotations
 
