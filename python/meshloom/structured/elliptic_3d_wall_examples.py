@@ -24,7 +24,10 @@ Cases for sliding faces (``elliptic_3d(..., sliding=...)``), in ``SLIDING_CASES`
 
 ``first_cells`` measures what wall control holds: per interior point of a wall face, the angle of
 its first cell's edge off the face's discrete normal and the first-cell height along it.
-``plot_wall_cases`` draws a section of each case near its wall, before and after the solve.
+``line_turns`` measures kinks: per point the largest turn of a grid line through it (how far
+``wall_control="hold"`` smooths the field beyond its held layers).
+``plot_wall_cases`` draws a section of each case near its wall, before and after the solve;
+``plot_hold_cases`` the same sections held (``wall_control="hold"``) and under wall control.
 """
 from __future__ import annotations
 
@@ -36,8 +39,8 @@ from .hyperbolic import layer_distances
 from .hyperbolic_3d import hyperbolic_3d
 from .stretching import tanh_one_sided
 
-__all__ = ["twisted_shell", "sheared_annulus", "perturbed_bump", "first_cells", "plot_wall_cases", "CASES",
-           "sheared_box", "sheared_sector", "SLIDING_CASES", "plot_sliding_cases"]
+__all__ = ["twisted_shell", "sheared_annulus", "perturbed_bump", "first_cells", "line_turns", "plot_wall_cases",
+           "plot_hold_cases", "CASES", "sheared_box", "sheared_sector", "SLIDING_CASES", "plot_sliding_cases"]
 
 
 def twisted_shell(n: int = 17, nk: int = 17, first_cell: float = 0.02, twist: float = 0.6,
@@ -56,10 +59,12 @@ def twisted_shell(n: int = 17, nk: int = 17, first_cell: float = 0.02, twist: fl
 
 
 def sheared_annulus(ni: int = 33, nj: int = 17, nk: int = 9, first_cell: float = 0.02,
-                    shear: float = 0.4) -> np.ndarray:
+                    shear: float = 0.4, first_z: float = 0.0) -> np.ndarray:
     """(ni, nj, nk, 3) points of the sheared annulus, clockwise in i so that the block is
-    right-handed; the first and last i-planes are the same points (its periodic cut)."""
-    u, s, z = np.linspace(0, 1, ni), tanh_one_sided(nj, first_cell / 2), np.linspace(0, 1, nk)
+    right-handed; the first and last i-planes are the same points (its periodic cut). z is uniform,
+    or clustered to z = 0 with a first spacing ``first_z`` if that is > 0."""
+    z = tanh_one_sided(nk, first_z) if first_z > 0 else np.linspace(0, 1, nk)
+    u, s = np.linspace(0, 1, ni), tanh_one_sided(nj, first_cell / 2)
     U, S, Z = np.meshgrid(u, s, z, indexing="ij")
     T = -2 * np.pi * U + shear * 4 * S * (1 - S) * (1 + 0.5 * np.sin(np.pi * Z))
     R = 1 + 2 * S
@@ -116,6 +121,33 @@ def first_cells(points, face: str = "kmin", periodic=(False, False, False)) -> d
     return {"angle_deg": angle, "height": height}
 
 
+def line_turns(points, periodic=(False, False, False)) -> np.ndarray:
+    """(ni, nj, nk) float64: per point the largest angle (degrees) between the two edges of a grid
+    line through it, over the three index directions. A line's end points have no turn along it
+    (0 there); along a periodic direction (planes 0 and n - 1 the same points) the cut is a point of
+    the line like any other."""
+    p = np.asarray(points, float)
+    turns = np.zeros(p.shape[:3])
+    for axis in range(3):
+        if periodic[axis]:
+            core = np.take(p, range(p.shape[axis] - 1), axis=axis)
+            before, after = np.roll(core, 1, axis=axis), np.roll(core, -1, axis=axis)
+        else:
+            core = np.take(p, range(1, p.shape[axis] - 1), axis=axis)
+            before = np.take(p, range(p.shape[axis] - 2), axis=axis)
+            after = np.take(p, range(2, p.shape[axis]), axis=axis)
+        a, b = core - before, after - core
+        cosine = (a * b).sum(-1) / (np.linalg.norm(a, axis=-1) * np.linalg.norm(b, axis=-1))
+        angle = np.degrees(np.arccos(np.clip(cosine, -1, 1)))
+        if periodic[axis]:
+            angle = np.concatenate([angle, np.take(angle, [0], axis=axis)], axis=axis)
+        else:
+            end = np.zeros_like(np.take(angle, [0], axis=axis))
+            angle = np.concatenate([end, angle, end], axis=axis)
+        turns = np.maximum(turns, angle)
+    return turns
+
+
 # name: (initial grid builder, wall face, periodic flags, requested first cell)
 CASES = {
     "twisted-shell": (twisted_shell, "kmin", (False, False, False), 0.025),
@@ -154,6 +186,38 @@ def plot_wall_cases(path: str | Path, layers: int = 8) -> Path:
             _draw_section(axes[row, col], cut(p)[:, :layers + 1], (a, b),
                           f"{name}, {label}: wall angle <= {m['angle_deg'].max():.2f} deg, "
                           f"first cell off by <= {100 * error:.1f} %")
+    return _save(fig, path)
+
+
+def plot_hold_cases(path: str | Path, layers: int = 8) -> Path:
+    """Write a PNG: per case of ``CASES`` a section of the first ``layers`` layers off the wall, the
+    initial grid (left), the grid after ``elliptic_3d`` with that wall held one layer deep
+    (``wall_control="hold"``, middle) and under wall control at the initial heights (right), titled
+    with the largest wall angle and the largest line turn at the points the held solve moves."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    from .elliptic_3d import elliptic_3d
+
+    fig, axes = plt.subplots(len(CASES), 3, figsize=(15, 4 * len(CASES)))
+    for row, (name, (build, face, periodic, _)) in enumerate(CASES.items()):
+        p0 = build()
+        held = elliptic_3d(p0, periodic=periodic, walls={face}, wall_control="hold", max_iterations=300)
+        controlled = elliptic_3d(p0, periodic=periodic, walls={face}, max_iterations=300)
+        axis = _FACES[face][0]
+        solved = np.zeros(p0.shape[:3], bool)
+        keep = [slice(0, -1) if periodic[a] else slice(1, -1) for a in range(3)]
+        keep[axis] = slice(2, -1)
+        solved[tuple(keep)] = True
+        cut, (a, b) = _SECTIONS[name]
+        for col, (p, label) in enumerate(((p0, "initial"), (held.grid.points, "held"),
+                                          (controlled.grid.points, "wall control"))):
+            turn = line_turns(p, periodic)[solved].max()
+            _draw_section(axes[row, col], cut(p)[:, :layers + 1], (a, b),
+                          f"{name}, {label}: wall angle <= {first_cells(p, face, periodic)['angle_deg'].max():.1f} "
+                          f"deg, line turn <= {turn:.1f} deg")
     return _save(fig, path)
 
 
