@@ -145,6 +145,7 @@ SECTIONS = [("airfoil", "Airfoil grids"), ("elliptic", "Elliptic 2-D: control fu
             ("cascade_shift", "Cascade passages: index-shifted periodic matching"),
             ("hyperbolic_3d", "Hyperbolic 3-D extrusion"), ("elliptic_3d", "Elliptic 3-D grids"),
             ("elliptic_3d_wall", "Elliptic 3-D wall control"), ("elliptic_3d_slide", "Elliptic 3-D sliding faces"),
+            ("elliptic_3d_hold", "Elliptic 3-D held walls"),
             ("isosurface", "Iso-surfaces"),
             ("image", "Segmentation and boundary points"), ("loops", "Loop removal"),
             ("fuzzy_pictures", "Fuzzy connectedness and pictures")]

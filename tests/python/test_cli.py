@@ -121,6 +121,7 @@ def test_demo_writes_every_case(tmp_path):
     assert shifted["max_skew_deg_outflow"] < axial["max_skew_deg_outflow"]
     assert (tmp_path / "elliptic-3d-wall.png").read_bytes()[:8] == PNG
     assert (tmp_path / "elliptic-3d-sliding.png").read_bytes()[:8] == PNG
+    assert (tmp_path / "elliptic-3d-hold.png").read_bytes()[:8] == PNG
 
 
 def test_airfoil_command_writes_grid_report_and_pictures(tmp_path, capsys):
