@@ -21,7 +21,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from .._core import InputError
+from .._core import InputError, MeshingError
 from .airfoil import Airfoil, redistribute
 from .grid import StructuredGrid
 from .elliptic import INTERIOR_CONTROLS, elliptic
@@ -114,16 +114,18 @@ class AirfoilGrid:
                 spacing = np.linalg.norm(np.diff(p, axis=1), axis=-1)
                 growths.append(spacing[:, 1:] / spacing[:, :-1] - 1)
         growth = np.concatenate(growths)
-        surface = self.airfoil.points
-        outer = np.concatenate([_patch_points(multi, p) for p in multi.boundaries if p.kind == "farfield"])
-        far = np.min(np.linalg.norm(outer[:, None, :] - surface[None, ::4, :], axis=-1), axis=1)
+        far = self.farfield_distances()
         skew = [q.fields["max_angle_deviation_deg"] for q in qualities]
         edge_cells = self._edge_cells()
         skew_off_edges = [np.delete(s, edge_cells.get(n, []), axis=0) for n, s in enumerate(skew)]
         return {
             "topology": self.topology, "method": self.method, "points": list(self.grid.points.shape[:2]),
             "blocks": [list(b.index_shape) for b in multi.blocks],
-            "seconds": self.seconds, "folded_cells": int(sum(q.folded for q in qualities)),
+            "seconds": self.seconds,
+            # Any non-positive corner Jacobian, as the cascade report counts them: a dart-shaped cell
+            # has a positive centre Jacobian but a solver sees a negative volume at its reflex corner.
+            "folded_cells": int(sum(np.count_nonzero((q.fields["min_corner_jacobian"] <= 0) |
+                                                     (q.fields["jacobian"] <= 0)) for q in qualities)),
             "max_skew_deg": float(max(np.nanmax(s) for s in skew)),
             "max_skew_deg_excluding_trailing_edge": float(max(np.nanmax(s) for s in skew_off_edges if s.size)),
             "max_normal_growth": float(growth.max()),
@@ -138,6 +140,14 @@ class AirfoilGrid:
             "base_first_cell": float(np.concatenate(base).min() / self.airfoil.chord) if base else None,
             "notes": list(self.notes),
         }
+
+    def farfield_distances(self) -> np.ndarray:
+        """Distance of each farfield boundary point from the airfoil (every fourth contour point),
+        in the contour's units."""
+        multi = self.multiblock()
+        outer = np.concatenate([_patch_points(multi, p) for p in multi.boundaries if p.kind == "farfield"])
+        surface = self.airfoil.points
+        return np.min(np.linalg.norm(outer[:, None, :] - surface[None, ::4, :], axis=-1), axis=1)
 
     def _edge_cells(self) -> dict[int, list[int]]:
         """Cell columns (i) of each block at the ends of its wall ranges: the trailing edge of C and
@@ -267,7 +277,10 @@ def airfoil_grid(airfoil: Airfoil, topology: str = "C", ni: int = 350, nj: int |
         chooses nj: the fewest points whose layers from ``first_cell`` to ``farfield`` grow by at
         most that much, and a few more per try (at most four) while the built grid's
         max_normal_growth is still above it (the marching adds ~0.004 near a C-grid's trailing
-        edge); the notes say which nj, and whether the bound was met.
+        edge); the notes say which nj, and whether the bound was met. A retry that folds, that
+        would need more than MAX_LAYERS points, or that took off less than half the excess (the
+        geometry sets the growth there, e.g. an O-grid's sharp trailing edge) ends the tries with
+        the last grid built.
     """
     build = dict(topology=topology, ni=ni, first_cell=first_cell, farfield=farfield, method=method,
                  wake_points=wake_points, le_spacing=le_spacing, te_spacing=te_spacing, dissipation=dissipation,
@@ -286,14 +299,36 @@ def airfoil_grid(airfoil: Airfoil, topology: str = "C", ni: int = 350, nj: int |
         return count
 
     nj = layers_for(points_for_growth(first_cell, farfield, float(max_growth)))
-    for attempt in range(5):
-        result = _airfoil_grid(airfoil, nj=nj, **build)
-        growth = result.report()["max_normal_growth"]
-        if growth <= max_growth - 1 or attempt == 4:
+    result, met = None, "not met after five tries"
+    for _ in range(5):
+        try:
+            trial = _airfoil_grid(airfoil, nj=nj, **build)
+        except MeshingError as error:
+            if result is None:
+                raise
+            # A retry's grid folded (successive layers marched further, NACA 44012 C 350, 1e-6 to
+            # 50 at 1.05: layer 318): the last grid built is kept, and the note says why.
+            met = f"not met; with nj = {nj} the grid folds: {error}"
+            break
+        before = None if result is None else growth
+        result, growth = trial, trial.report()["max_normal_growth"]
+        if growth <= max_growth - 1:
+            met = "met"
+            break
+        if before is not None and before - growth < 0.5 * (before - (max_growth - 1)):
+            # Less than half the excess went: the geometry sets the growth here, not the layer count
+            # (an O-grid's sharp trailing edge: 0.21, 0.16, 0.15, 0.14 at 66, 190, 500, 1208 points).
+            met = f"not met; it fell only from {before:.4f} with more points"
             break
         # Ratios fall about like 1 / nj: ask for the excess back, at least two points more.
-        nj = layers_for(nj + max(2, math.ceil(nj * (growth - (max_growth - 1)) / (max_growth - 1))))
-    met = "met" if growth <= max_growth - 1 else "not met after five tries"
+        more = nj + max(2, math.ceil(nj * (growth - (max_growth - 1)) / (max_growth - 1)))
+        if more > MAX_LAYERS:
+            # Where the geometry, not the layer count, sets the growth (a sharp trailing edge's
+            # corner line) the estimate runs away: 278 geometric points asked 7817, refused.
+            met = f"not met; more points would be {more}, beyond {MAX_LAYERS}"
+            break
+        nj = more
+    nj = result.grid.index_shape[1]
     result.notes.append(f"max_growth {max_growth:g}: nj = {nj} (max normal growth {growth:.4f}, bound {met})")
     return result
 
@@ -395,6 +430,10 @@ def _airfoil_grid(airfoil: Airfoil, topology: str, ni: int, nj: int, first_cell:
             foil = redistribute(airfoil, n_surf, le_spacing or _le_spacing(n_surf, airfoil), te, n_base)
             # Clockwise: lower TE -> LE -> upper TE, then down the base (its corners are on the surface).
             loop = np.vstack([foil.points[::-1], foil.base[::-1][1:-1]])
+            # The base's corners end wall ranges, so that the report leaves them out as edges: the
+            # wall tangent there is no tangent, and the corner line's height read across it was
+            # 1.29 times the first cell (NACA 6409, 121 x 31, 1e-3).
+            walls = [(0, "jmin", (0, n_surf - 1)), (0, "jmin", (n_surf - 1, len(loop)))]
         # Successive layers take the closed loop with its first point repeated (the seam line).
         curve = np.vstack([loop, loop[:1]]) if method == "layers" else loop
         grid = march(curve, True, f"{airfoil.name or 'airfoil'}-O")
@@ -427,9 +466,26 @@ def _airfoil_grid(airfoil: Airfoil, topology: str, ni: int, nj: int, first_cell:
         if blocks is not None:
             blocks = _with_base_block(grid, blocks.blocks[1].points[0], blocks.blocks[1].points[:, 0],
                                       blocks.blocks[1].points[:, -1], wall)
+    from .cascade import _check_unfolded  # cascade imports this module
+
+    # The solvers refuse cells of non-positive area; a dart (one reflex corner) passes that test,
+    # e.g. an O-grid's second layer at a blunt trailing edge's corners when the first cell is
+    # thicker than the base. Never return one.
+    for b in (blocks.blocks if blocks is not None else [grid]):
+        _check_unfolded(b.points, f"{topology}-grid's block '{b.name}'",
+                        "try a smaller first_cell (below the surface spacing), more points or another topology")
     seconds = time.perf_counter() - start
-    return AirfoilGrid(grid, airfoil, topology, method, first_cell, farfield, wall, cuts, seconds, notes,
-                       blocks, walls)
+    result = AirfoilGrid(grid, airfoil, topology, method, first_cell, farfield, wall, cuts, seconds, notes,
+                         blocks, walls)
+    # The marching's smoothing and area averaging take a share of every step, and the catch-up is
+    # bounded, so with few large outer steps the lines fall short where they fan out (NACA 2412
+    # blunt O 350 x 31, first cell 1e-6: 8.5 of 15 chords; 0012 C 121 x 61, 1e-5: 14.0). Say so.
+    nearest = float(result.farfield_distances().min()) / chord
+    if nearest < 0.95 * farfield:
+        notes.append(f"the outer boundary is {nearest:.3g} chords from the airfoil at its nearest ({farfield:g} "
+                     "requested): the marching falls short where its lines fan out; more points from the wall "
+                     "(nj, or a smaller max_growth) bring it nearer")
+    return result
 
 
 def base_points_for(gap: float, te_spacing: float) -> int:

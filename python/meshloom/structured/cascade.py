@@ -382,9 +382,16 @@ def cascade_grid(blade, pitch: float, *, chord: float = 1.0, stagger: float | No
             return c_type(DEFAULT_BLOCK_THICKNESS, list(notes))
         except _OutletPlaneFold as folded:
             thin = DEFAULT_BLOCK_THICKNESS / 2
+            where = str(folded).split(';')[0]
             notes.append(f"the default {DEFAULT_BLOCK_THICKNESS:g}-chord C block folds where its ends meet the outlet "
-                         f"plane ({str(folded).split(';')[0]}): built {thin:g} chords thick")
-            return c_type(thin, notes)
+                         f"plane ({where}): built {thin:g} chords thick")
+            try:
+                return c_type(thin, notes)
+            except (InputError, MeshingError) as error:
+                # Its message names an o_thickness the user did not give: say where it came from.
+                kind = InputError if isinstance(error, InputError) else MeshingError
+                raise kind(f"the default {DEFAULT_BLOCK_THICKNESS:g}-chord C block folds where its ends meet the "
+                           f"outlet plane ({where}), and the {thin:g}-chord one tried instead fails: {error}") from None
     if topology == "O":
         return _o_type(placed, upper, lower, s, chord, gamma, beta1, beta2, n_rest, upstream, downstream, nj,
                        first_cell, DEFAULT_BLOCK_THICKNESS if o_thickness is None else o_thickness, o_layers, nose,

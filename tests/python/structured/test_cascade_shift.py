@@ -2,6 +2,7 @@
 lower periodic line paired with point i + m of the upper one, so that the lines across the inflow
 and outflow extensions run nearly normal to the flow."""
 
+import importlib
 import json
 import math
 
@@ -304,6 +305,58 @@ def test_default_c_block_keeps_its_thickness_where_it_builds():
     assert not any("chords thick" in note for note in result.notes)
     c_block = result.multiblock.blocks[0].points
     assert np.linalg.norm(c_block[c_block.shape[0] // 2, -1] - c_block[c_block.shape[0] // 2, 0]) > 0.09
+
+
+@pytest.mark.parametrize("where", ["blade", "wake"])
+def test_a_c_block_fold_away_from_the_outlet_plane_is_raised_not_rebuilt(monkeypatch, where):
+    # Only folds in the C block's two end columns (on the outlet plane) earn the thinner rebuild;
+    # one anywhere else (over the blade, or inside a wake half) is a MeshingError, built once.
+    hyperbolic_module = importlib.import_module("meshloom.structured.hyperbolic")  # the package's name is the function
+
+    real, thicknesses = hyperbolic_module.hyperbolic, []
+
+    def folding(curve, distances, **kw):
+        grid = real(curve, distances, **kw)
+        thicknesses.append(float(distances[-1]))
+        p = grid.points
+        i = p.shape[0] // 2 if where == "blade" else 4  # the 5th column from the lower end: off the plane
+        p[i, 2] = p[i, 2] + 3 * (p[i, 1] - p[i, 2])  # the point pulled back under the first line
+        return grid
+
+    monkeypatch.setattr(hyperbolic_module, "hyperbolic", folding)
+    with pytest.raises(meshloom.MeshingError, match="C block around the blade folds") as error:
+        cascade_grid("6412", 1.0, topology="C", stagger=20)
+    assert type(error.value) is meshloom.MeshingError  # not the outlet-plane fold that is retried
+    assert thicknesses == [pytest.approx(0.1)]
+
+
+def test_a_c_block_fold_on_the_outlet_plane_is_rebuilt_thinner(monkeypatch):
+    # The same injected fold in an end column takes the retry, and the rebuilt block is kept.
+    hyperbolic_module = importlib.import_module("meshloom.structured.hyperbolic")  # the package's name is the function
+
+    real, thicknesses = hyperbolic_module.hyperbolic, []
+
+    def folding(curve, distances, **kw):
+        grid = real(curve, distances, **kw)
+        thicknesses.append(float(distances[-1]))
+        if len(thicknesses) == 1:
+            p = grid.points
+            p[-2, 2] = p[-2, 2] + 3 * (p[-2, 1] - p[-2, 2])
+        return grid
+
+    monkeypatch.setattr(hyperbolic_module, "hyperbolic", folding)
+    result = cascade_grid("6412", 1.0, topology="C", stagger=20)
+    assert thicknesses == [pytest.approx(0.1), pytest.approx(0.05)]
+    assert any("built 0.05 chords thick" in note for note in result.notes)
+    assert result.report()["folded_cells"] == 0
+
+
+def test_a_failed_thinner_c_block_says_the_default_was_thinned():
+    # The 0.1-chord block folds at the outlet plane; 16 layers from 0.005 do not fit in 0.05 chords.
+    # The refusal named "o_thickness 0.05", which the user never gave.
+    with pytest.raises(meshloom.InputError, match=r"default 0\.1-chord C block folds where its ends meet the outlet "
+                                                  r"plane .* 0\.05-chord one tried instead fails: first cell"):
+        cascade_grid("2412", 1.5, topology="C", stagger=60, ni=241, nj=33, first_cell=0.005, periodic_shift="none")
 
 
 def test_report_counts_dart_cells_as_folded():

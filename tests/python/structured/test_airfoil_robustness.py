@@ -1,0 +1,74 @@
+"""Airfoil grids under the requests of a robustness sweep (NACA 4- and 5-digit sections, C/O/H,
+every method, coarse to fine, first cells 1e-6 to 1e-2, farfields 5 to 50): what the sweep found
+returned silently, misreported or refused where a grid could be built."""
+
+import numpy as np
+import pytest
+from test_airfoil_grids import corner_cross_products
+
+import meshloom
+from meshloom.structured import naca
+from meshloom.structured.airfoil_grids import airfoil_grid, points_for_growth
+from meshloom.structured.quality import grid_quality
+
+
+def test_report_counts_dart_cells_as_folded():
+    result = airfoil_grid(naca("0012"), "C", ni=121, nj=31, first_cell=1e-4, farfield=10)
+    p = result.grid.points
+    i, j = 60, 10  # pull one corner across its cell's diagonal: a dart, centre Jacobian still positive
+    p[i + 1, j + 1] = p[i, j] + 0.4 * (p[i + 1, j + 1] - p[i, j])
+    assert grid_quality(result.grid).folded == 0 and (corner_cross_products(p) <= 0).sum() == 1
+    assert result.report()["folded_cells"] == 1
+
+
+def test_a_dart_at_a_blunt_base_corner_is_raised_not_returned():
+    # A first cell (0.01) over twice the base's thickness (0.0044): the second layer's cells at the
+    # base corners are darts that the marching's area test passes.
+    with pytest.raises(meshloom.MeshingError, match=r"O-grid's block .* non-positive corner Jacobian.*first_cell"):
+        airfoil_grid(naca("23021", sharp_te=False), "O", ni=121, nj=100, first_cell=0.01, farfield=50)
+
+
+def test_blunt_o_grid_report_leaves_the_base_corners_out():
+    foil = naca("6409", sharp_te=False)
+    result = airfoil_grid(foil, "O", ni=121, nj=31, first_cell=1e-3, farfield=5, method="elliptic")
+    p = result.grid.points
+    # The wall ranges end at the base's corners, the two trailing-edge points of the contour.
+    ends = sorted({i for _, _, r in result.walls for i in r})
+    assert [tuple(p[i, 0]) for i in ends] == [tuple(foil.points[-1]), tuple(foil.points[0]), tuple(foil.points[-1])]
+    r = result.report()
+    assert abs(r["first_cell_min"] / 1e-3 - 1) < 0.01 and abs(r["first_cell_max"] / 1e-3 - 1) < 0.01
+    assert r["folded_cells"] == 0
+
+
+def nearest_farfield(result):
+    outer = result.grid.points[:, -1]
+    return np.linalg.norm(outer[:, None] - result.airfoil.points[None], axis=-1).min()
+
+
+def test_a_farfield_short_of_the_request_is_noted():
+    # 31 points from 1e-5 to 15 chords: the large outer steps are shortened where the lines fan out.
+    short = airfoil_grid(naca("0012"), "C", ni=121, nj=31, first_cell=1e-5, farfield=15)
+    reached = nearest_farfield(short)
+    assert reached < 0.95 * 15
+    assert any(f"outer boundary is {reached:.3g} chords" in note and "15 requested" in note for note in short.notes)
+    fine = airfoil_grid(naca("0012"), "C", ni=350, nj=100, first_cell=1e-5, farfield=15)
+    assert nearest_farfield(fine) >= 0.95 * 15
+    assert not any("outer boundary is" in note for note in fine.notes)
+
+
+@pytest.mark.parametrize("code,topology,kw", [
+    ("23021", "C", dict(ni=201, first_cell=1e-6, farfield=15, method="layers")),  # retry asked 7817 points
+    ("4415", "O", dict(ni=350, first_cell=1e-3, farfield=5)),  # the sharp-TE corner sets the growth
+    ("44012", "C", dict(ni=350, first_cell=1e-6, farfield=50, method="layers")),  # a retry's layers fold
+])
+def test_max_growth_keeps_a_built_grid_when_the_retries_cannot_meet_it(code, topology, kw):
+    # Each grid builds at the geometric point count; the bound is out of reach by more points.
+    # The first two used to end in an InputError ("max_growth 1.05 needs N points"), the third in
+    # the retry's MeshingError.
+    result = airfoil_grid(naca(code), topology, max_growth=1.05, **kw)
+    nj = result.grid.index_shape[1]
+    assert nj >= points_for_growth(kw["first_cell"], kw["farfield"], 1.05)
+    r = result.report()
+    assert r["folded_cells"] == 0 and r["max_normal_growth"] > 0.05
+    assert corner_cross_products(result.grid.points).min() > 0
+    assert any(f"max_growth 1.05: nj = {nj}" in note and "bound not met" in note for note in result.notes)
