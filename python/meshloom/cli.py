@@ -620,6 +620,9 @@ def main(argv=None) -> int:
     except (InputError, MeshingError) as err:
         print(f"meshloom {args.command}: error: {err}", file=sys.stderr)
         return 2
+    except OSError as err:  # a file or folder that cannot be read or written (-o, --plot): no traceback
+        print(f"meshloom {args.command}: error: {err}", file=sys.stderr)
+        return 2
     except KeyboardInterrupt:
         print(f"meshloom {args.command}: interrupted", file=sys.stderr)
         return 130

@@ -168,6 +168,32 @@ def test_airfoil_command_errors(tmp_path, capsys, args, message):
     assert message in capsys.readouterr().err
 
 
+@pytest.mark.parametrize("args,message", [
+    (["--farfield", "inf"], "farfield must be positive, got inf"),  # was "geometric: length must be positive"
+    (["--first-cell", "nan"], "first_cell must be positive, got nan"),
+])
+def test_airfoil_command_names_the_bad_number(tmp_path, capsys, args, message):
+    assert main(["airfoil", "--naca", "0012", "--ni", "81", "--nj", "21", *args, "-o", str(tmp_path / "g.x")]) == 2
+    assert message in capsys.readouterr().err
+
+
+@pytest.mark.parametrize("command", [["airfoil", "--naca", "0012", "--ni", "81", "--nj", "21"],
+                                     ["cascade", "--naca", "0012", "--pitch", "1", "--stagger", "20", "--ni", "61",
+                                      "--nj", "17"]])
+@pytest.mark.parametrize("where", ["output", "plot"])
+def test_an_unwritable_output_is_an_error_message_not_a_traceback(tmp_path, capsys, command, where):
+    blocker = tmp_path / "a-file"
+    blocker.write_text("not a folder\n")
+    out, png = tmp_path / "g.x", tmp_path / "g.png"
+    if where == "output":
+        out = blocker / "g.x"
+    else:
+        png = blocker / "g.png"
+    assert main([*command, "-o", str(out), "--plot", str(png)]) == 2
+    err = capsys.readouterr().err
+    assert f"meshloom {command[0]}: error:" in err and "a-file" in err and "Traceback" not in err
+
+
 def test_cascade_command_writes_cgns_report_and_picture(tmp_path, capsys):
     out = tmp_path / "row.cgns"
     png = tmp_path / "row.png"

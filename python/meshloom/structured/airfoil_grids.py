@@ -21,6 +21,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from .._arrays import integer_at_least, non_negative_number, positive_number
 from .._core import InputError, MeshingError
 from .airfoil import Airfoil, redistribute
 from .grid import StructuredGrid
@@ -282,6 +283,14 @@ def airfoil_grid(airfoil: Airfoil, topology: str = "C", ni: int = 350, nj: int |
         geometry sets the growth there, e.g. an O-grid's sharp trailing edge) ends the tries with
         the last grid built.
     """
+    # Checked here, before max_growth counts points with them: a string or None raised TypeError.
+    if not isinstance(airfoil, Airfoil):
+        raise InputError(f"airfoil must be an Airfoil (from naca, read_airfoil or airfoil_from_points), got {airfoil!r}")
+    first_cell = positive_number(first_cell, "first_cell")
+    farfield = positive_number(farfield, "farfield")
+    dissipation = non_negative_number(dissipation, "dissipation")
+    if wake_points is not None:
+        wake_points = integer_at_least(wake_points, "wake_points", 2)
     build = dict(topology=topology, ni=ni, first_cell=first_cell, farfield=farfield, method=method,
                  wake_points=wake_points, le_spacing=le_spacing, te_spacing=te_spacing, dissipation=dissipation,
                  interior_control=interior_control, progress=progress)
@@ -298,7 +307,8 @@ def airfoil_grid(airfoil: Airfoil, topology: str = "C", ni: int = 350, nj: int |
                              f"the farfield {farfield:g} chords away (more than {MAX_LAYERS}): allow a larger ratio")
         return count
 
-    nj = layers_for(points_for_growth(first_cell, farfield, float(max_growth)))
+    # A huge ratio needs 3 points; the grids need 5.
+    nj = layers_for(max(5, points_for_growth(first_cell, farfield, float(max_growth))))
     result, met = None, "not met after five tries"
     for _ in range(5):
         try:

@@ -377,7 +377,10 @@ def cascade_grid(blade, pitch: float, *, chord: float = 1.0, stagger: float | No
                            first_cell, thickness, o_layers, le_ds * chord, te_ds * chord, nose, orthogonal, progress,
                            trial_notes, start, base, shift)
         if o_thickness is not None:
-            return c_type(o_thickness, notes)
+            try:
+                return c_type(o_thickness, notes)
+            except _OutletPlaneFold as folded:  # no retry for a thickness the user chose: a plain MeshingError
+                raise MeshingError(str(folded)) from None
         try:
             return c_type(DEFAULT_BLOCK_THICKNESS, list(notes))
         except _OutletPlaneFold as folded:

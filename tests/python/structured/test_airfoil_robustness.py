@@ -72,3 +72,32 @@ def test_max_growth_keeps_a_built_grid_when_the_retries_cannot_meet_it(code, top
     assert r["folded_cells"] == 0 and r["max_normal_growth"] > 0.05
     assert corner_cross_products(result.grid.points).min() > 0
     assert any(f"max_growth 1.05: nj = {nj}" in note and "bound not met" in note for note in result.notes)
+
+
+@pytest.mark.parametrize("kw,message", [
+    (dict(first_cell="thin"), "first_cell must be a number"), (dict(first_cell=None), "first_cell must be a number"),
+    (dict(farfield="far"), "farfield must be a number"), (dict(farfield=float("inf")), "farfield must be positive"),
+    (dict(dissipation="a"), "dissipation must be a number"), (dict(wake_points=-3), "wake_points must be at least 2"),
+    (dict(wake_points=1.5), "wake_points must be an integer"),
+    (dict(first_cell="thin", max_growth=1.2), "first_cell must be a number"),
+])
+def test_bad_numbers_are_input_errors(kw, message):
+    # Each was a TypeError, a ValueError or an error naming an internal function.
+    args = dict(topology="C", ni=81, nj=21)
+    if "max_growth" in kw:
+        del args["nj"]
+    with pytest.raises(meshloom.InputError, match=message):
+        airfoil_grid(naca("0012", n=101), **args, **kw)
+
+
+@pytest.mark.parametrize("airfoil", ["0012", None])
+def test_an_airfoil_that_is_not_one_is_an_input_error(airfoil):
+    with pytest.raises(meshloom.InputError, match="airfoil must be an Airfoil"):
+        airfoil_grid(airfoil, ni=81, nj=21)
+
+
+def test_a_huge_max_growth_still_gives_the_fewest_points_a_grid_takes():
+    # Three points reach the farfield within a ratio of 1e9; a grid needs five (was "nj >= 5, got 201 x 3").
+    result = airfoil_grid(naca("0012", n=101), "C", ni=81, first_cell=1e-3, farfield=5, max_growth=1e9)
+    assert result.grid.index_shape == (81, 5)
+    assert any("bound met" in note for note in result.notes)

@@ -351,6 +351,13 @@ def test_a_c_block_fold_on_the_outlet_plane_is_rebuilt_thinner(monkeypatch):
     assert result.report()["folded_cells"] == 0
 
 
+def test_an_explicit_c_block_thickness_that_folds_at_the_outlet_is_a_plain_meshing_error():
+    # No retry for a thickness the user chose, and no private exception class in their traceback.
+    with pytest.raises(meshloom.MeshingError, match="C block around the blade folds") as error:
+        cascade_grid("0012", 1.0, stagger=10, topology="C", o_thickness=2)
+    assert type(error.value) is meshloom.MeshingError
+
+
 def test_a_failed_thinner_c_block_says_the_default_was_thinned():
     # The 0.1-chord block folds at the outlet plane; 16 layers from 0.005 do not fit in 0.05 chords.
     # The refusal named "o_thickness 0.05", which the user never gave.
