@@ -17,6 +17,7 @@ from __future__ import annotations
 
 import math
 import time
+from contextlib import contextmanager
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -391,7 +392,8 @@ def _airfoil_grid(airfoil: Airfoil, topology: str, ni: int, nj: int, first_cell:
                 raise InputError(f"interior_control '{interior_control}' applies to C- and O-grids: an H block is "
                                  "solved with its TFI grid's own control functions")
 
-            blocks, h_notes = elliptic_h_blocks(blocks, walls, first_cell * airfoil.chord, progress=progress)
+            with _elliptic_advice("H"):
+                blocks, h_notes = elliptic_h_blocks(blocks, walls, first_cell * airfoil.chord, progress=progress)
             notes += h_notes
         elif method != "hyperbolic":
             notes.append(f"H-grids are algebraic (TFI with Hermite blending at the wall); method '{method}' "
@@ -465,9 +467,10 @@ def _airfoil_grid(airfoil: Airfoil, topology: str, ni: int, nj: int, first_cell:
         # P is smoothed along eta. Over NACA 0004-23012 O/C at 120x40-350x100 and first cells 1e-5 -
         # 1e-3 (90 grids): 90 converge unfolded (89 with Q smoothed too: 0004 O 200x60 at 1e-4
         # folded), the coarse grids less skewed (0012 C 120x40 at 1e-5: 38 against 51 degrees).
-        solved = elliptic(grid, periodic_i=topology == "O", wake_points=wake_cut, first_cell=first_cell * chord,
-                          interior_control=interior_control, periodic_cut=not held_cut, smoothing_passes=(5, 0),
-                          progress=progress)
+        with _elliptic_advice(topology, interior_control):
+            solved = elliptic(grid, periodic_i=topology == "O", wake_points=wake_cut, first_cell=first_cell * chord,
+                              interior_control=interior_control, periodic_cut=not held_cut, smoothing_passes=(5, 0),
+                              progress=progress)
         if not solved.converged:
             notes.append(f"elliptic solve stopped at residual {solved.residual:.2e} after {solved.iterations} "
                          "iterations (not converged)")
@@ -496,6 +499,20 @@ def _airfoil_grid(airfoil: Airfoil, topology: str, ni: int, nj: int, first_cell:
                      "requested): the marching falls short where its lines fan out; more points from the wall "
                      "(nj, or a smaller max_growth) bring it nearer")
     return result
+
+
+@contextmanager
+def _elliptic_advice(topology: str, interior_control: str = "initial"):
+    """The elliptic solver's fold, with advice in the airfoil grid's terms: its own ("start from a
+    better initial grid or smooth the control functions less") names nothing airfoil_grid takes."""
+    try:
+        yield
+    except MeshingError as error:
+        start = "algebraic" if topology == "H" else "hyperbolic"
+        control = "" if interior_control == "initial" else ", interior_control 'initial'"
+        raise MeshingError(f"the elliptic solve of the {topology}-grid folds ({error}); the {start} grid it starts "
+                           f"from builds (method 'hyperbolic'), or try a smaller first_cell{control} or more "
+                           "points") from None
 
 
 def base_points_for(gap: float, te_spacing: float) -> int:

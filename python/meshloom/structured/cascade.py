@@ -767,6 +767,24 @@ def _continued(line: np.ndarray, k: int) -> np.ndarray:
     return np.vstack([line, line[-1] + np.outer(np.arange(1, k + 1), line[-1] - line[-2])])
 
 
+def _block_layers(layers: int | None, nj: int, first_cell: float, thickness: float, kind: str,
+                  notes: list[str]) -> int:
+    """Points across the O or C block: ``layers`` (o_layers) as given, by default nj // 2 (at least 9)
+    or, where those do not fit a first cell that large in the block (NACA 2412, first cell 5e-3,
+    nj 49: 24 points need 0.115 chords of 0.1), the points that take 3/4 of the uniform count."""
+    n = integer_at_least(max(nj // 2, 9) if layers is None else layers, "o_layers", 5)
+    if layers is None and first_cell * (n - 1) >= thickness:
+        fit = math.floor(0.75 * thickness / first_cell + 1e-9)
+        if fit >= 5:
+            notes.append(f"the {kind} block has {fit} points across, not the default {n}: from a first cell of "
+                         f"{first_cell:g} chords those do not fit in {thickness:g} chords")
+            return fit
+    if first_cell * (n - 1) >= thickness:
+        raise InputError(f"first cell {first_cell:g} chords cannot grow over {n} {kind}-block points to "
+                         f"o_thickness {thickness:g} chords: use a thicker {kind} block or fewer o_layers")
+    return n
+
+
 def _o_type(placed, upper, lower, s, chord, gamma, beta1, beta2, n_rest, upstream, downstream, nj, first_cell,
             o_thickness, o_layers, nose, orthogonal, progress, notes, start, pitch, base=None,
             shift=(0, 0)) -> CascadeGrid:
@@ -781,10 +799,7 @@ def _o_type(placed, upper, lower, s, chord, gamma, beta1, beta2, n_rest, upstrea
     from .hyperbolic import hyperbolic, layer_distances
 
     o_thickness = positive_number(o_thickness, "o_thickness")
-    n_o = integer_at_least(max(nj // 2, 9) if o_layers is None else o_layers, "o_layers", 5)
-    if first_cell * (n_o - 1) >= o_thickness:
-        raise InputError(f"first cell {first_cell:g} chords cannot grow over {n_o} O-block points to "
-                         f"o_thickness {o_thickness:g} chords: use a thicker O block or fewer o_layers")
+    n_o = _block_layers(o_layers, nj, first_cell, o_thickness, "O", notes)
     # Clockwise from the TE (or the base's middle): lower surface, LE at n - 1, upper surface.
     loop = placed[::-1][:-1] if base is None else blunt_o_loop(placed, base)
     n = (len(loop) + 2) // 2
@@ -877,10 +892,7 @@ def _c_type(placed, s, chord, gamma, beta1, beta2, n, n_rest, upstream, downstre
     from .hyperbolic import hyperbolic, layer_distances
 
     thickness = positive_number(thickness, "o_thickness")
-    n_c = integer_at_least(max(nj // 2, 9) if layers is None else layers, "o_layers", 5)
-    if first_cell * (n_c - 1) >= thickness:
-        raise InputError(f"first cell {first_cell:g} chords cannot grow over {n_c} C-block points to "
-                         f"o_thickness {thickness:g} chords: use a thicker C block or fewer o_layers")
+    n_c = _block_layers(layers, nj, first_cell, thickness, "C", notes)
     n_up = min(max(5, int(round(n_rest * upstream / (upstream + downstream)))), n_rest - 5)
     n_wake = n_rest - n_up  # with the TE, so that the passage block gets ni points
     if base is None:

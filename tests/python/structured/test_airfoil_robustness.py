@@ -101,3 +101,18 @@ def test_a_huge_max_growth_still_gives_the_fewest_points_a_grid_takes():
     result = airfoil_grid(naca("0012", n=101), "C", ni=81, first_cell=1e-3, farfield=5, max_growth=1e9)
     assert result.grid.index_shape == (81, 5)
     assert any("bound met" in note for note in result.notes)
+
+
+@pytest.mark.parametrize("topology,kw", [
+    ("C", dict(ni=201, nj=31, first_cell=0.01, farfield=15, code="0006")),
+    ("H", dict(ni=201, nj=31, first_cell=0.01, farfield=15, code="23021")),
+    ("C", dict(ni=201, nj=61, first_cell=1e-4, farfield=15, code="0012", interior_control="none")),
+])
+def test_an_elliptic_fold_says_what_to_change_in_airfoil_grid_terms(topology, kw):
+    # The solver's own advice ("start from a better initial grid or smooth the control functions
+    # less") names nothing airfoil_grid takes; the grid it started from builds.
+    code = kw.pop("code")
+    with pytest.raises(meshloom.MeshingError, match=rf"elliptic solve of the {topology}-grid folds \(elliptic_2d "
+                                                    r"folded cell .*method 'hyperbolic'.*first_cell"):
+        airfoil_grid(naca(code), topology, method="elliptic", **kw)
+    airfoil_grid(naca(code), topology, method="hyperbolic", **{k: v for k, v in kw.items() if k != "interior_control"})

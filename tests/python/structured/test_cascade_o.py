@@ -5,6 +5,7 @@ import numpy as np
 import pytest
 from test_airfoil_grids import corner_cross_products
 
+import meshloom
 from meshloom.structured.cascade import cascade_grid
 
 
@@ -132,3 +133,22 @@ def test_c_type_cgns_round_trip(tmp_path, c_row):
     assert sorted(c.name for c in back.connections) == sorted(c.name for c in c_row.multiblock.connections)
     assert {p.kind for p in back.boundaries} == {"wall", "inflow", "outflow", "periodic"}
     back.check(1e-6)
+
+
+@pytest.mark.parametrize("topology", ["O", "C"])
+def test_the_default_block_layers_fit_a_large_first_cell(topology):
+    # nj // 2 = 24 points from a first cell of 5e-3 need 0.115 chords of the 0.1-chord block: that was
+    # an InputError naming o_layers, which the user never gave. The default takes fewer points.
+    result = cascade_grid("2412", 0.8, stagger=0, topology=topology, nj=49, first_cell=5e-3)
+    block = result.multiblock.blocks[0].points
+    assert block.shape[1] == 15
+    assert any("15 points across, not the default 24" in note for note in result.notes)
+    for b in result.multiblock.blocks:
+        assert corner_cross_products(b.points).min() > 0
+    mid = block.shape[0] // 2  # the leading edge, for both blocks
+    assert np.linalg.norm(block[mid, -1] - block[mid, 0]) == pytest.approx(0.1, rel=0.05)
+    steps = np.linalg.norm(np.diff(block[mid], axis=0), axis=-1)
+    assert steps[0] == pytest.approx(5e-3, rel=0.05)  # the nose radius is only 3 first cells
+    # An o_layers the user gives is used as given, or refused.
+    with pytest.raises(meshloom.InputError, match="cannot grow over 24"):
+        cascade_grid("2412", 0.8, stagger=0, topology=topology, nj=49, first_cell=5e-3, o_layers=24)

@@ -363,7 +363,8 @@ def test_a_failed_thinner_c_block_says_the_default_was_thinned():
     # The refusal named "o_thickness 0.05", which the user never gave.
     with pytest.raises(meshloom.InputError, match=r"default 0\.1-chord C block folds where its ends meet the outlet "
                                                   r"plane .* 0\.05-chord one tried instead fails: first cell"):
-        cascade_grid("2412", 1.5, topology="C", stagger=60, ni=241, nj=33, first_cell=0.005, periodic_shift="none")
+        cascade_grid("2412", 1.5, topology="C", stagger=60, ni=241, nj=33, first_cell=0.005, o_layers=16,
+                     periodic_shift="none")
 
 
 def test_report_counts_dart_cells_as_folded():
