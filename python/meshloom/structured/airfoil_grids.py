@@ -27,6 +27,7 @@ from .._core import InputError, MeshingError
 from .airfoil import Airfoil, redistribute
 from .grid import StructuredGrid
 from .elliptic import INTERIOR_CONTROLS, elliptic
+from .folds import check_unfolded, folded_mask
 from .hyperbolic import hyperbolic, layer_distances
 from .layers import successive_layers
 from .multiblock import BoundaryPatch, Connection, MultiBlockGrid
@@ -124,10 +125,8 @@ class AirfoilGrid:
             "topology": self.topology, "method": self.method, "points": list(self.grid.points.shape[:2]),
             "blocks": [list(b.index_shape) for b in multi.blocks],
             "seconds": self.seconds,
-            # Any non-positive corner Jacobian, as the cascade report counts them: a dart-shaped cell
-            # has a positive centre Jacobian but a solver sees a negative volume at its reflex corner.
-            "folded_cells": int(sum(np.count_nonzero((q.fields["min_corner_jacobian"] <= 0) |
-                                                     (q.fields["jacobian"] <= 0)) for q in qualities)),
+            # Dart-shaped cells included, as the cascade report counts them (folds.py).
+            "folded_cells": int(sum(np.count_nonzero(folded_mask(q.fields)) for q in qualities)),
             "max_skew_deg": float(max(np.nanmax(s) for s in skew)),
             "max_skew_deg_excluding_trailing_edge": float(max(np.nanmax(s) for s in skew_off_edges if s.size)),
             "max_normal_growth": float(growth.max()),
@@ -479,13 +478,11 @@ def _airfoil_grid(airfoil: Airfoil, topology: str, ni: int, nj: int, first_cell:
         if blocks is not None:
             blocks = _with_base_block(grid, blocks.blocks[1].points[0], blocks.blocks[1].points[:, 0],
                                       blocks.blocks[1].points[:, -1], wall)
-    from .cascade import _check_unfolded  # cascade imports this module
-
     # The solvers refuse cells of non-positive area; a dart (one reflex corner) passes that test,
     # e.g. an O-grid's second layer at a blunt trailing edge's corners when the first cell is
     # thicker than the base. Never return one.
     for b in (blocks.blocks if blocks is not None else [grid]):
-        _check_unfolded(b.points, f"{topology}-grid's block '{b.name}'",
+        check_unfolded(b.points, f"{topology}-grid's block '{b.name}'",
                         "try a smaller first_cell (below the surface spacing), more points or another topology")
     seconds = time.perf_counter() - start
     result = AirfoilGrid(grid, airfoil, topology, method, first_cell, farfield, wall, cuts, seconds, notes,

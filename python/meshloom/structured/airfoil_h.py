@@ -29,7 +29,8 @@ import numpy as np
 
 from .._core import InputError, MeshingError
 from .airfoil import Airfoil, redistribute
-from .cascade import _edge_line, _extension, _folds, _nose_points, place_blade
+from .cascade import _edge_line, _extension, _nose_points, place_blade
+from .folds import fold_count
 from .grid import StructuredGrid
 from .multiblock import BoundaryPatch, Connection, MultiBlockGrid
 from .stretching import tanh_one_sided
@@ -80,7 +81,7 @@ def _half(surface: np.ndarray, up: np.ndarray, down: np.ndarray, far: float, nj:
     for a, b in ((i_le, i_te), (i_nose, i_tail)):  # the whole surface if it does not fold
         inner = tfi(points[a:b + 1, 0], points[b, :jk + 1], points[a:b + 1, jk][::-1], points[a, :jk + 1][::-1],
                     orthogonal={"bottom": first}, progress=progress).points
-        if not _folds(inner)[0]:
+        if not fold_count(inner)[0]:
             points[a:b + 1, :jk + 1] = inner
             return points, True
     return points, False
@@ -125,7 +126,7 @@ def h_grid(airfoil: Airfoil, ni: int, nj: int, first_cell: float, farfield: floa
     rotate = np.array([[c, -s], [s, c]])
     blocks = [StructuredGrid(le0 + top @ rotate.T, name="upper"), StructuredGrid(le0 + bottom @ rotate.T, name="lower")]
     for b in blocks:
-        count, where = _folds(b.points)
+        count, where = fold_count(b.points)
         if count:
             x, y = b.points[where]
             raise MeshingError(f"the H-grid's {b.name} block folds: {count} cell(s) with non-positive area, the first "

@@ -66,6 +66,7 @@ from .._core import InputError, MeshingError
 from .airfoil import Airfoil, naca, read_airfoil, redistribute
 from .cascade_blunt import base_block, base_point_count, blunt_o_loop
 from .cascade_shift import best_shift, resolve_shift, shifted_pairs
+from .folds import check_unfolded, fold_count, folded_cells, folded_mask
 from .grid import StructuredGrid
 from .multiblock import BoundaryPatch, Connection, MultiBlockGrid
 from .quality import grid_quality, max_growth_along_i
@@ -148,8 +149,7 @@ class CascadeGrid:
             "seconds": self.seconds, "chord": self.chord, "pitch_chords": self.pitch / self.chord,
             "stagger_deg": self.stagger, "inlet_angle_deg": self.inlet_angle, "outlet_angle_deg": self.outlet_angle,
             # Any non-positive corner Jacobian: a dart-shaped cell is as unusable as a folded one.
-            "folded_cells": int(sum(np.count_nonzero((q.fields["min_corner_jacobian"] <= 0) |
-                                                     (q.fields["jacobian"] <= 0)) for q in qualities)),
+            "folded_cells": int(sum(np.count_nonzero(folded_mask(q.fields)) for q in qualities)),
             "min_cell_area": float(min(np.min(q.fields["jacobian"]) for q in qualities)),
             "max_skew_deg": float(np.nanmax(skew)), "median_skew_deg": float(np.nanmedian(skew)),
             "max_normal_growth": float(growth.max()), "median_normal_growth": float(np.median(growth.max(axis=1))),
@@ -264,7 +264,7 @@ def _outlet_lines(a: np.ndarray, b: np.ndarray, angle: float, downstream: float,
 
 def _checked_base_block(base: np.ndarray, lower: np.ndarray, upper: np.ndarray) -> StructuredGrid:
     block = StructuredGrid(base_block(base, lower, upper), name="base")
-    _check_unfolded(block.points, "base block behind the blunt trailing edge",
+    check_unfolded(block.points, "base block behind the blunt trailing edge",
                     "the outlet angle runs too close to the base's direction")
     return block
 
@@ -515,7 +515,7 @@ def _least_skew(build, candidates, notes):
     than unshifted ones (a fine LE spacing, a round O block's front): the axial matching (the last
     candidate) is always tried, so "auto" never makes the worst cell worse. A candidate whose
     blocks have a cell with a non-positive corner Jacobian is rejected (build raises MeshingError,
-    see _check_unfolded). ``build(shift, notes)`` returns a tuple whose first item is the _Passage;
+    see folds.check_unfolded). ``build(shift, notes)`` returns a tuple whose first item is the _Passage;
     if every candidate fails, the last one's error is raised (the axial grid's, naming the block,
     the cell and its position)."""
     best, error = None, None
@@ -717,7 +717,7 @@ def _passage_block(upper, lower, s, chord, gamma, beta1, beta2, n_rest, upstream
     trials = ([own] if own != common else []) + [common] if orthogonal else []
     for hermite in trials:
         points = build(hermite)
-        if not _folds(points)[0]:
+        if not fold_count(points)[0]:
             break
     else:
         hermite = None
@@ -725,7 +725,7 @@ def _passage_block(upper, lower, s, chord, gamma, beta1, beta2, n_rest, upstream
             notes.append("Hermite (orthogonal) blending at the blade folded this passage; the grid is linear TFI")
             orthogonal = False
         points = build(None)
-    _check_unfolded(points, "passage H block", "try more points, a larger pitch, angles nearer the stagger or "
+    check_unfolded(points, "passage H block", "try more points, a larger pitch, angles nearer the stagger or "
                     "another periodic shift")
     if hermite == common and own != common:
         notes.append(f"Hermite blending from each wall's own nose folded this passage: both walls have it over "
@@ -818,7 +818,7 @@ def _o_type(placed, upper, lower, s, chord, gamma, beta1, beta2, n_rest, upstrea
                            f"chords, {len(base)} points) with a first cell of {first_cell:g} chords; give a "
                            "te_spacing near the base's thickness, a smaller first_cell, or use topology 'C' or 'H' "
                            "(a base block behind the trailing edge)") from None
-    _check_unfolded(o_block, "O block around the blade", f"use a thinner O block (o_thickness {o_thickness:g})")
+    check_unfolded(o_block, "O block around the blade", f"use a thinner O block (o_thickness {o_thickness:g})")
     outer = o_block[:, -1]
     closed = outer
     if _segments_cross(closed, closed + [0.0, s]):
@@ -906,9 +906,9 @@ def _c_type(placed, s, chord, gamma, beta1, beta2, n, n_rest, upstream, downstre
                          name="c-block").points
     # Its ends are held on the outlet plane: a thick block at a steep outlet angle skews the end
     # cells into darts there (NACA 6412 at stagger 60, 0.1 chords thick; 0.05 built).
-    bad = _bad_cells(c_block)
+    bad = folded_cells(c_block)
     at_outlet = len(bad) > 0 and bool(np.all((bad[:, 0] < 2) | (bad[:, 0] >= len(c_block) - 3)))
-    _check_unfolded(c_block, "C block around the blade", f"use a thinner C block (o_thickness {thickness:g})",
+    check_unfolded(c_block, "C block around the blade", f"use a thinner C block (o_thickness {thickness:g})",
                     _OutletPlaneFold if at_outlet else MeshingError)
     outer = c_block[:, -1]
     if _segments_cross(outer, outer + [0.0, s]):
@@ -1077,29 +1077,5 @@ def _nose_pair(upper: np.ndarray, lower: np.ndarray, nose: float) -> tuple[int, 
     return tuple(min(max(int(np.searchsorted(arc(c), nose * chord)), 2), len(c) - 3) for c in (upper, lower))
 
 
-def _bad_cells(points: np.ndarray) -> np.ndarray:
-    """(i, j) of the cells with a non-positive Jacobian at any corner (the quality module's corner
-    Jacobians): a dart-shaped (non-convex) cell passes the centre and diagonal tests but a solver
-    sees a negative volume at its reflex corner, so it counts as folded."""
-    fields = grid_quality(StructuredGrid(points)).fields
-    return np.argwhere((fields["min_corner_jacobian"] <= 0) | (fields["jacobian"] <= 0))
-
-
-def _folds(points: np.ndarray) -> tuple[int, tuple[int, int] | None]:
-    """(number of folded cells, see _bad_cells, the first of them)."""
-    bad = _bad_cells(points)
-    return len(bad), (tuple(int(v) for v in bad[0]) if len(bad) else None)
-
-
 class _OutletPlaneFold(MeshingError):
     """A C block whose folded cells are all in its two end columns, on the outlet plane."""
-
-
-def _check_unfolded(points: np.ndarray, block: str, advice: str, error: type = MeshingError) -> None:
-    """MeshingError (or ``error``) naming the block, the count, the first folded cell and where it is."""
-    count, where = _folds(points)
-    if count:
-        i, j = where
-        x, y = points[i:i + 2, j:j + 2].reshape(-1, 2).mean(axis=0)
-        raise error(f"the {block} folds: {count} cell(s) with a non-positive corner Jacobian, the first at "
-                    f"cell (i={i}, j={j}) near ({x:.4g}, {y:.4g}); {advice}")
