@@ -1,6 +1,6 @@
 #pragma once
-// Initial grids and independent measures for the 3-D elliptic solver's held walls and sliding
-// margins (test_elliptic_3d_hold.cpp, test_elliptic_3d_slide.cpp).
+// Initial grids and independent measures for the 3-D elliptic solver's wall control, held walls and
+// sliding margins (test_elliptic_3d_wall.cpp, test_elliptic_3d_hold.cpp, test_elliptic_3d_slide.cpp).
 #include <algorithm>
 #include <cmath>
 #include <cstddef>
@@ -20,8 +20,8 @@ inline Vec3 cross(const Vec3& a, const Vec3& b) {
 }
 
 // Patch |x|, |y| <= z of the spherical shell 1 <= r <= 3, radii clustered to r = 1, directions
-// sheared and twisted about z by an amount that vanishes on both spheres (as in
-// test_elliptic_3d_wall.cpp): lines leave r = 1 about 45 degrees off its normal.
+// sheared and twisted about z by an amount that vanishes on both spheres: lines leave r = 1 about
+// 45 degrees off its normal.
 inline structured::Grid3 twisted_shell(std::size_t n, std::size_t nk, double twist = 0.6, double shear = 0.3) {
   structured::Grid3 g(n, n, nk);
   for (std::size_t i = 0; i < n; ++i)

@@ -4,6 +4,7 @@
 #include <functional>
 #include <limits>
 
+#include "elliptic_3d_cases.hpp"
 #include "meshloom/errors.hpp"
 #include "meshloom/structured/elliptic_3d.hpp"
 
@@ -11,6 +12,7 @@ using namespace meshloom;
 using namespace meshloom::structured;
 
 namespace {
+using test::min_corner_jacobian;
 using Map = std::function<void(double, double, double, double*)>;
 
 // A grid from a map of the unit cube, its interior moved by `wobble` (a smooth bump that vanishes
@@ -25,30 +27,6 @@ Grid3 mapped(std::size_t ni, std::size_t nj, std::size_t nk, const Map& f, doubl
         f(u + bump * std::sin(3 * v), v + bump * std::cos(2 * w), w + bump * std::sin(2 * u), g.at(i, j, k));
       }
   return g;
-}
-// The smallest corner Jacobian of all cells (right-handed grids: positive if nothing is folded).
-double min_corner_jacobian(const Grid3& g) {
-  double worst = std::numeric_limits<double>::infinity();
-  for (std::size_t i = 0; i + 1 < g.ni; ++i)
-    for (std::size_t j = 0; j + 1 < g.nj; ++j)
-      for (std::size_t k = 0; k + 1 < g.nk; ++k)
-        for (int c = 0; c < 8; ++c) {
-          const std::size_t b[3] = {std::size_t(c & 1), std::size_t((c >> 1) & 1), std::size_t((c >> 2) & 1)};
-          const double* o = g.at(i + b[0], j + b[1], k + b[2]);
-          double e[3][3], sign = 1;
-          for (int d = 0; d < 3; ++d) {
-            std::size_t f[3] = {b[0], b[1], b[2]};
-            f[d] = 1 - f[d];
-            const double* q = g.at(i + f[0], j + f[1], k + f[2]);
-            for (int x = 0; x < 3; ++x) e[d][x] = q[x] - o[x];
-            if (b[d]) sign = -sign;
-          }
-          const double det = e[0][0] * (e[1][1] * e[2][2] - e[1][2] * e[2][1]) -
-                             e[0][1] * (e[1][0] * e[2][2] - e[1][2] * e[2][0]) +
-                             e[0][2] * (e[1][0] * e[2][1] - e[1][1] * e[2][0]);
-          worst = std::min(worst, sign * det);
-        }
-  return worst;
 }
 void box(double u, double v, double w, double* p) {
   p[0] = 2 * u;

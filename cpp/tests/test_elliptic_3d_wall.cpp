@@ -5,6 +5,7 @@
 #include <cmath>
 #include <limits>
 
+#include "elliptic_3d_cases.hpp"
 #include "meshloom/errors.hpp"
 #include "meshloom/structured/elliptic_3d.hpp"
 
@@ -12,57 +13,7 @@ using namespace meshloom;
 using namespace meshloom::structured;
 
 namespace {
-using Vec3 = std::array<double, 3>;
-Vec3 point(const Grid3& g, long i, long j, long k) {
-  const double* p = g.at(std::size_t(i), std::size_t(j), std::size_t(k));
-  return {p[0], p[1], p[2]};
-}
-Vec3 minus(const Vec3& a, const Vec3& b) { return {a[0] - b[0], a[1] - b[1], a[2] - b[2]}; }
-double dot(const Vec3& a, const Vec3& b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
-Vec3 cross(const Vec3& a, const Vec3& b) {
-  return {a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]};
-}
-
-// Patch |x|, |y| <= z of the spherical shell 1 <= r <= 3 (an equal-angle cube-sphere face), radii
-// clustered to the inner sphere (first spacing ~0.01), the directions sheared and twisted about z
-// by an amount that vanishes on both spheres: lines leave the inner sphere about 45 degrees off
-// its normal.
-Grid3 twisted_shell(std::size_t n, std::size_t nk, double twist = 0.6, double shear = 0.3) {
-  Grid3 g(n, n, nk);
-  for (std::size_t i = 0; i < n; ++i)
-    for (std::size_t j = 0; j < n; ++j)
-      for (std::size_t k = 0; k < nk; ++k) {
-        const double a = -1 + 2 * double(i) / double(n - 1), b = -1 + 2 * double(j) / double(n - 1);
-        const double s = (std::exp(4 * double(k) / double(nk - 1)) - 1) / (std::exp(4.0) - 1);
-        const double h = 4 * s * (1 - s), t = twist * h;
-        const double x0 = std::tan(M_PI / 4 * (a + shear * h * (1 - a * a))), y0 = std::tan(M_PI / 4 * b);
-        const double x = x0 * std::cos(t) - y0 * std::sin(t), y = x0 * std::sin(t) + y0 * std::cos(t);
-        const double r = (1 + 2 * s) / std::sqrt(x * x + y * y + 1);
-        double* p = g.at(i, j, k);
-        p[0] = r * x;
-        p[1] = r * y;
-        p[2] = r;
-      }
-  return g;
-}
-// Cylindrical annulus 1 <= r <= 3, 0 <= z <= 1: i around (periodic, clockwise: right-handed), j out
-// (clustered to r = 1), k up; the radial lines are sheared around by an amount that vanishes on
-// both cylinders.
-Grid3 sheared_annulus(std::size_t ni, std::size_t nj, std::size_t nk, double shear = 0.4) {
-  Grid3 g(ni, nj, nk);
-  for (std::size_t i = 0; i < ni; ++i)
-    for (std::size_t j = 0; j < nj; ++j)
-      for (std::size_t k = 0; k < nk; ++k) {
-        const double u = double(i % (ni - 1)) / double(ni - 1), z = double(k) / double(nk - 1);
-        const double s = (std::exp(3 * double(j) / double(nj - 1)) - 1) / (std::exp(3.0) - 1);
-        const double t = -2 * M_PI * u + shear * 4 * s * (1 - s) * (1 + 0.5 * std::sin(M_PI * z)), r = 1 + 2 * s;
-        double* p = g.at(i, j, k);
-        p[0] = r * std::cos(t);
-        p[1] = r * std::sin(t);
-        p[2] = z;
-      }
-  return g;
-}
+using namespace meshloom::test;  // Vec3 helpers, twisted_shell, sheared_annulus, min_corner_jacobian
 
 // The first cells off a wall face, measured against the face's own discrete normal (central
 // differences along the face): the largest angle off the normal (degrees) and the heights.
@@ -87,27 +38,6 @@ FirstCells first_cells(const Grid3& g, bool face_j, bool periodic_i) {
       f.height_max = std::max(f.height_max, h);
     }
   return f;
-}
-// The smallest corner Jacobian, signed so that it is positive for an unfolded right-handed grid.
-double min_corner_jacobian(const Grid3& g) {
-  double worst = std::numeric_limits<double>::infinity();
-  for (long i = 0; i + 1 < long(g.ni); ++i)
-    for (long j = 0; j + 1 < long(g.nj); ++j)
-      for (long k = 0; k + 1 < long(g.nk); ++k)
-        for (int c = 0; c < 8; ++c) {
-          const long b[3] = {c & 1, (c >> 1) & 1, (c >> 2) & 1};
-          const Vec3 o = point(g, i + b[0], j + b[1], k + b[2]);
-          Vec3 e[3];
-          double sign = 1;
-          for (int d = 0; d < 3; ++d) {
-            long f[3] = {b[0], b[1], b[2]};
-            f[d] = 1 - f[d];
-            e[d] = minus(point(g, i + f[0], j + f[1], k + f[2]), o);
-            if (b[d]) sign = -sign;
-          }
-          worst = std::min(worst, sign * dot(e[0], cross(e[1], e[2])));
-        }
-  return worst;
 }
 }  // namespace
 
