@@ -143,12 +143,13 @@ class AirfoilGrid:
         }
 
     def farfield_distances(self) -> np.ndarray:
-        """Distance of each farfield boundary point from the airfoil (every fourth contour point),
-        in the contour's units."""
+        """Distance of each farfield boundary point from the airfoil's nearest contour point, in the
+        contour's units."""
+        from scipy.spatial import cKDTree
+
         multi = self.multiblock()
         outer = np.concatenate([_patch_points(multi, p) for p in multi.boundaries if p.kind == "farfield"])
-        surface = self.airfoil.points
-        return np.min(np.linalg.norm(outer[:, None, :] - surface[None, ::4, :], axis=-1), axis=1)
+        return cKDTree(self.airfoil.points).query(outer)[0]
 
     def _edge_cells(self) -> dict[int, list[int]]:
         """Cell columns (i) of each block at the ends of its wall ranges: the trailing edge of C and
@@ -483,7 +484,7 @@ def _airfoil_grid(airfoil: Airfoil, topology: str, ni: int, nj: int, first_cell:
     # thicker than the base. Never return one.
     for b in (blocks.blocks if blocks is not None else [grid]):
         check_unfolded(b.points, f"{topology}-grid's block '{b.name}'",
-                        "try a smaller first_cell (below the surface spacing), more points or another topology")
+                       "try a smaller first_cell (below the surface spacing), more points or another topology")
     seconds = time.perf_counter() - start
     result = AirfoilGrid(grid, airfoil, topology, method, first_cell, farfield, wall, cuts, seconds, notes,
                          blocks, walls)

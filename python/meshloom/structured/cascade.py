@@ -265,7 +265,7 @@ def _outlet_lines(a: np.ndarray, b: np.ndarray, angle: float, downstream: float,
 def _checked_base_block(base: np.ndarray, lower: np.ndarray, upper: np.ndarray) -> StructuredGrid:
     block = StructuredGrid(base_block(base, lower, upper), name="base")
     check_unfolded(block.points, "base block behind the blunt trailing edge",
-                    "the outlet angle runs too close to the base's direction")
+                   "the outlet angle runs too close to the base's direction")
     return block
 
 
@@ -726,7 +726,7 @@ def _passage_block(upper, lower, s, chord, gamma, beta1, beta2, n_rest, upstream
             orthogonal = False
         points = build(None)
     check_unfolded(points, "passage H block", "try more points, a larger pitch, angles nearer the stagger or "
-                    "another periodic shift")
+                   "another periodic shift")
     if hermite == common and own != common:
         notes.append(f"Hermite blending from each wall's own nose folded this passage: both walls have it over "
                      f"i = {common[0][0]}..{common[0][1]} only, clear of both noses")
@@ -909,7 +909,7 @@ def _c_type(placed, s, chord, gamma, beta1, beta2, n, n_rest, upstream, downstre
     bad = folded_cells(c_block)
     at_outlet = len(bad) > 0 and bool(np.all((bad[:, 0] < 2) | (bad[:, 0] >= len(c_block) - 3)))
     check_unfolded(c_block, "C block around the blade", f"use a thinner C block (o_thickness {thickness:g})",
-                    _OutletPlaneFold if at_outlet else MeshingError)
+                   _OutletPlaneFold if at_outlet else MeshingError)
     outer = c_block[:, -1]
     if _segments_cross(outer, outer + [0.0, s]):
         raise InputError(f"the C block ({thickness:g} chords thick) of one blade overlaps the next blade's at "

@@ -19,8 +19,21 @@ def folded_mask(fields: dict) -> np.ndarray:
 
 
 def folded_cells(points: np.ndarray) -> np.ndarray:
-    """(i, j) of the folded cells of an (ni, nj, 2) block."""
-    return np.argwhere(folded_mask(grid_quality(StructuredGrid(points)).fields))
+    """(i, j) of the folded cells of an (ni, nj, 2) block: the corner Jacobians of grid_quality (the
+    centre one is their mean, so it cannot be the only non-positive one), computed here alone: the
+    whole quality report cost as much as marching an airfoil grid."""
+    p = np.asarray(points, dtype=float)
+    if p.ndim != 3 or p.shape[-1] != 2:
+        return np.argwhere(folded_mask(grid_quality(StructuredGrid(p)).fields))
+    a, b, c, d = p[:-1, :-1], p[1:, :-1], p[1:, 1:], p[:-1, 1:]  # corners (0,0), (1,0), (1,1), (0,1)
+
+    def cross(u, v):
+        return u[..., 0] * v[..., 1] - u[..., 1] * v[..., 0]
+
+    low_i, high_i, low_j, high_j = b - a, c - d, d - a, c - b  # edges along increasing index
+    corners = np.minimum(np.minimum(cross(low_i, low_j), cross(low_i, high_j)),
+                         np.minimum(cross(high_i, low_j), cross(high_i, high_j)))
+    return np.argwhere(~(corners > 0))
 
 
 def fold_count(points: np.ndarray) -> tuple[int, tuple[int, int] | None]:
