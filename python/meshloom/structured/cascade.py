@@ -270,6 +270,7 @@ def _checked_base_block(base: np.ndarray, lower: np.ndarray, upper: np.ndarray) 
 
 
 DEFAULT_BLOCK_THICKNESS = 0.1  # chords: the O or C block around the blade
+THINNER_C_BLOCKS = (0.05, 0.025)  # chords: tried in turn when the default C block folds on the outlet plane
 
 
 def cascade_grid(blade, pitch: float, *, chord: float = 1.0, stagger: float | None = None,
@@ -384,17 +385,24 @@ def cascade_grid(blade, pitch: float, *, chord: float = 1.0, stagger: float | No
         try:
             return c_type(DEFAULT_BLOCK_THICKNESS, list(notes))
         except _OutletPlaneFold as folded:
-            thin = DEFAULT_BLOCK_THICKNESS / 2
             where = str(folded).split(';')[0]
-            notes.append(f"the default {DEFAULT_BLOCK_THICKNESS:g}-chord C block folds where its ends meet the outlet "
-                         f"plane ({where}): built {thin:g} chords thick")
+        # Thinner blocks while the folds stay on the outlet plane (NACA 23012, pitch 0.6, stagger -60:
+        # 0.05 chords still folds there, 0.025 builds).
+        for thin in THINNER_C_BLOCKS:
             try:
-                return c_type(thin, notes)
+                return c_type(thin, notes + [f"the default {DEFAULT_BLOCK_THICKNESS:g}-chord C block folds where its "
+                                             f"ends meet the outlet plane ({where}): built {thin:g} chords thick"])
+            except _OutletPlaneFold:
+                continue
             except (InputError, MeshingError) as error:
                 # Its message names an o_thickness the user did not give: say where it came from.
                 kind = InputError if isinstance(error, InputError) else MeshingError
                 raise kind(f"the default {DEFAULT_BLOCK_THICKNESS:g}-chord C block folds where its ends meet the "
                            f"outlet plane ({where}), and the {thin:g}-chord one tried instead fails: {error}") from None
+        tried = ", ".join(f"{t:g}" for t in (DEFAULT_BLOCK_THICKNESS, *THINNER_C_BLOCKS))
+        raise MeshingError(f"the C block around the blade folds where its ends meet the outlet plane at every "
+                           f"thickness tried ({tried} chords; {where}): the outlet angle is too steep for a C block "
+                           "here, use topology 'O' or 'H', or more points")
     if topology == "O":
         return _o_type(placed, upper, lower, s, chord, gamma, beta1, beta2, n_rest, upstream, downstream, nj,
                        first_cell, DEFAULT_BLOCK_THICKNESS if o_thickness is None else o_thickness, o_layers, nose,

@@ -351,6 +351,33 @@ def test_a_c_block_fold_on_the_outlet_plane_is_rebuilt_thinner(monkeypatch):
     assert result.report()["folded_cells"] == 0
 
 
+def test_default_c_block_thins_again_where_the_thinner_one_still_folds_on_the_outlet_plane():
+    # NACA 23012 at stagger -60: 0.05 chords still folds at the outlet plane, 0.025 builds.
+    with pytest.raises(meshloom.MeshingError, match="C block around the blade folds"):
+        cascade_grid("23012", 0.6, stagger=-60, topology="C", ni=241, nj=65, first_cell=1e-4, o_thickness=0.05)
+    result = cascade_grid("23012", 0.6, stagger=-60, topology="C", ni=241, nj=65, first_cell=1e-4)
+    assert any("built 0.025 chords thick" in note for note in result.notes)
+    assert not any("built 0.05 chords thick" in note for note in result.notes)
+    assert result.report()["folded_cells"] == 0
+
+
+def test_a_c_block_folding_on_the_outlet_plane_at_every_thickness_names_them(monkeypatch):
+    hyperbolic_module = importlib.import_module("meshloom.structured.hyperbolic")
+    real, thicknesses = hyperbolic_module.hyperbolic, []
+
+    def folding(curve, distances, **kw):  # every C block gets a dart in an end column
+        grid = real(curve, distances, **kw)
+        thicknesses.append(float(distances[-1]))
+        p = grid.points
+        p[-2, 2] = p[-2, 2] + 3 * (p[-2, 1] - p[-2, 2])
+        return grid
+
+    monkeypatch.setattr(hyperbolic_module, "hyperbolic", folding)
+    with pytest.raises(meshloom.MeshingError, match=r"at every thickness tried \(0\.1, 0\.05, 0\.025 chords"):
+        cascade_grid("6412", 1.0, topology="C", stagger=20)
+    assert thicknesses == [pytest.approx(0.1), pytest.approx(0.05), pytest.approx(0.025)]
+
+
 def test_an_explicit_c_block_thickness_that_folds_at_the_outlet_is_a_plain_meshing_error():
     # No retry for a thickness the user chose, and no private exception class in their traceback.
     with pytest.raises(meshloom.MeshingError, match="C block around the blade folds") as error:
