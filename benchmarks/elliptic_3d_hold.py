@@ -11,7 +11,10 @@ the largest and the mean turn of a grid line at a point (``line_turns``, degrees
 directions).
 
 The anchor measured side by side is the same solve without walls (interior control from the
-initial grid, same tolerance): the ratio is what holding costs (fewer unknowns, same iteration).
+initial grid, same tolerance). The ratio is not only what holding costs: the held layers shrink
+the box of unknowns, and below 3,000 unknowns (the shell held three layers deep: 2,700) the box
+is solved by one sparse LU rather than multigrid, so the linear iterations drop and the time per
+iteration changes.
 Times are the best of three runs on a shared 2-core machine, so noisy.
 """
 from __future__ import annotations
@@ -20,18 +23,10 @@ import numpy as np
 
 from meshloom.structured import elliptic_3d, grid_quality
 from meshloom.structured import hyperbolic_examples as hx
-from meshloom.structured.elliptic_3d_wall_examples import CASES, first_cells, line_turns
+from meshloom.structured.elliptic_3d_wall_examples import CASES, first_cells, line_turns, solved_points
 from timing import best_of
 
 _AXIS = {"imin": 0, "jmin": 1, "kmin": 2}
-
-
-def _solved(shape, axis, layers, periodic):
-    mask = np.zeros(shape[:3], bool)
-    keep = [slice(0, -1) if periodic[a] else slice(1, -1) for a in range(3)]
-    keep[axis] = slice(layers + 1, -1)
-    mask[tuple(keep)] = True
-    return mask
 
 
 def _row(name, p0, face, periodic, layers) -> str:
@@ -41,7 +36,7 @@ def _row(name, p0, face, periodic, layers) -> str:
     t_plain, _ = best_of(lambda: elliptic_3d(p0, periodic=periodic, max_iterations=400), 3)
     p = r.grid.points
     kept = np.array_equal(np.take(p, range(layers + 1), axis=axis), np.take(p0, range(layers + 1), axis=axis))
-    solved = _solved(p0.shape, axis, layers, periodic)
+    solved = solved_points(p0.shape, face, layers, periodic)
     before, after = line_turns(p0, periodic)[solved], line_turns(p, periodic)[solved]
     points = int(np.prod(p0.shape[:3]))
     return (f"| {name} ({face}) | {points:,} | {layers} | {first_cells(p0, face, periodic)['angle_deg'].max():.1f} | "

@@ -160,7 +160,7 @@ TEST(Hyperbolic3d, WholeSphereMarchesThroughItsPoles) {
         const double* p = g.at(i, j, k);
         EXPECT_EQ(p[0], g.at(0, j, k)[0]);
         EXPECT_NEAR(std::hypot(p[0], p[1]), 0.0, 1e-12);
-        EXPECT_NEAR(std::abs(p[2]), 1.0 + d, k == 1 ? 1e-12 : 0.02 * d);  // the first cell exactly
+        EXPECT_NEAR(std::abs(p[2]), 1.0 + d, 1e-12);
       }
       // The rings beside the poles included (2 %, as a latitude band's layers on this coarse
       // surface; averaging cell volumes into the pole drove them 16 % ahead).
@@ -171,6 +171,13 @@ TEST(Hyperbolic3d, WholeSphereMarchesThroughItsPoles) {
   // Without the pole the same surface is refused as degenerate.
   opt.j_min = opt.j_max = PatchEdge::ConstantZ;
   EXPECT_THROW(hyperbolic_3d(s, opt), InputError);
+  // Two poles need two rings each: 4 points along the meridian are refused, not marched.
+  opt.j_min = opt.j_max = PatchEdge::Pole;
+  Grid2 short_meridian = sphere_band(n_lon, 4, 90.0);
+  for (std::size_t i = 0; i < n_lon; ++i)
+    for (int x = 0; x < 3; ++x)
+      short_meridian.at(i, 0)[x] = x == 2 ? -1.0 : 0.0, short_meridian.at(i, 3)[x] = x == 2 ? 1.0 : 0.0;
+  EXPECT_THROW(hyperbolic_3d(short_meridian, opt), InputError);
 }
 
 TEST(Hyperbolic3d, TorusPeriodicInBothDirections) {

@@ -617,10 +617,7 @@ def main(argv=None) -> int:
         return 0
     try:
         return args.func(args)
-    except (InputError, MeshingError) as err:
-        print(f"meshloom {args.command}: error: {err}", file=sys.stderr)
-        return 2
-    except OSError as err:  # a file or folder that cannot be read or written (-o, --plot): no traceback
+    except (InputError, MeshingError, OSError) as err:  # OSError: an unwritable -o or --plot, no traceback
         print(f"meshloom {args.command}: error: {err}", file=sys.stderr)
         return 2
     except KeyboardInterrupt:

@@ -40,7 +40,9 @@ public:
         const std::size_t m = dims[std::size_t(d)];
         map[std::size_t(d)].assign(m, -1);
         const bool coarsen = periodic[std::size_t(d)] ? m >= 4 : m >= 3;
-        // Non-periodic: box index u is grid index u + 1, so odd u are the even grid points.
+        // Non-periodic: box index u is grid index u + 1 (plus the held layers off a held wall), so
+        // odd u are the even grid points, the block's standard coarse grid (the odd ones after an
+        // odd number of held layers: as good a coarse grid of the box).
         const std::size_t first = coarsen && !periodic[std::size_t(d)] ? 1 : 0, step = coarsen ? 2 : 1;
         std::size_t count = 0;
         for (std::size_t u = first; u < m; u += step) map[std::size_t(d)][u] = long(count++);

@@ -122,29 +122,39 @@ const double* edge_point(const Grid2& surface, int d, std::size_t a, std::size_t
   return d == 0 ? surface.at(a, b) : surface.at(b, a);
 }
 
-// The options with each free edge whose points coincide across a periodic direction made a pole:
-// a latitude-longitude sphere marches as given.
-Hyperbolic3dOptions with_poles(const Grid2& surface, Hyperbolic3dOptions o) {
-  if (surface.dim != 3 || surface.ni < 3 || surface.nj < 3 || surface.xyz.size() != surface.ni * surface.nj * 3)
-    return o;  // check_inputs names the problem
+// Largest extent of the patch's bounding box: the scale of its tolerances.
+double patch_size(const Grid2& surface) {
   double lo[3] = {1e300, 1e300, 1e300}, hi[3] = {-1e300, -1e300, -1e300};
   for (std::size_t k = 0; k < surface.ni * surface.nj; ++k)
     for (std::size_t c = 0; c < 3; ++c) {
       lo[c] = std::min(lo[c], surface.xyz[3 * k + c]);
       hi[c] = std::max(hi[c], surface.xyz[3 * k + c]);
     }
-  const double size = std::max({hi[0] - lo[0], hi[1] - lo[1], hi[2] - lo[2]});
+  return std::max({hi[0] - lo[0], hi[1] - lo[1], hi[2] - lo[2]});
+}
+
+// The first of the edge line a's points (along direction d's edges) that is not where its first
+// point is (to 1e-9 of the patch size, the tolerance of symmetry planes too), or 0 if all coincide.
+std::size_t first_apart(const Grid2& surface, int d, std::size_t a, double size) {
+  const std::size_t count = d == 0 ? surface.nj : surface.ni;
+  for (std::size_t b = 1; b < count; ++b)
+    if (!(distance(edge_point(surface, d, a, b), edge_point(surface, d, a, 0), 3) <= 1e-9 * size)) return b;
+  return 0;
+}
+
+// The options with each free edge whose points coincide across a periodic direction made a pole:
+// a latitude-longitude sphere marches as given.
+Hyperbolic3dOptions with_poles(const Grid2& surface, Hyperbolic3dOptions o) {
+  if (surface.dim != 3 || surface.ni < 3 || surface.nj < 3 || surface.xyz.size() != surface.ni * surface.nj * 3)
+    return o;  // check_inputs names the problem
+  const double size = patch_size(surface);
   const bool periodic[2] = {o.periodic_i, o.periodic_j};
   const std::size_t n[2] = {surface.ni, surface.nj};
   PatchEdge* edges[2][2] = {{&o.i_min, &o.i_max}, {&o.j_min, &o.j_max}};
   for (int d = 0; d < 2; ++d)
     for (int side = 0; side < 2; ++side) {
       if (periodic[d] || !periodic[1 - d] || *edges[d][side] != PatchEdge::Free) continue;
-      const std::size_t a = side ? n[d] - 1 : 0;
-      bool collapsed = size > 0;
-      for (std::size_t b = 1; collapsed && b < n[1 - d]; ++b)
-        collapsed = distance(edge_point(surface, d, a, b), edge_point(surface, d, a, 0), 3) <= 1e-12 * size;
-      if (collapsed) *edges[d][side] = PatchEdge::Pole;
+      if (size > 0 && first_apart(surface, d, side ? n[d] - 1 : 0, size) == 0) *edges[d][side] = PatchEdge::Pole;
     }
   return o;
 }
@@ -169,24 +179,21 @@ void check_inputs(const Grid2& surface, const Hyperbolic3dOptions& o) {
       if (edges[d][side] == PatchEdge::Pole)
         require(periodic[1 - d], std::string("edge ") + edge_name(side, name) + " is a pole: the surface must be " +
                                      "periodic in " + (d ? "i" : "j") + ", around the pole");
+    // A pole's normal and its smooth continuation come from two rings, neither of them a pole.
+    const int poles = int(edges[d][0] == PatchEdge::Pole) + int(edges[d][1] == PatchEdge::Pole);
+    require(poles == 0 || n[d] >= std::size_t(2 * poles + 1),
+            std::string("a pole needs two rings of points beside it: ") + std::to_string(n[d]) + " points in " +
+                name + " with " + std::to_string(poles) + " pole(s), at least " + std::to_string(2 * poles + 1));
   }
   // Symmetry edges must lie on their plane (to a tolerance relative to the patch size).
-  double lo[3] = {1e300, 1e300, 1e300}, hi[3] = {-1e300, -1e300, -1e300};
-  for (std::size_t k = 0; k < surface.ni * surface.nj; ++k)
-    for (int c = 0; c < 3; ++c) {
-      lo[c] = std::min(lo[c], surface.xyz[3 * k + std::size_t(c)]);
-      hi[c] = std::max(hi[c], surface.xyz[3 * k + std::size_t(c)]);
-    }
-  const double size = std::max({hi[0] - lo[0], hi[1] - lo[1], hi[2] - lo[2]});
+  const double size = patch_size(surface);
   require(size > 0, "the surface patch is a single point");
   for (int d = 0; d < 2; ++d)
     for (int side = 0; side < 2; ++side) {
       if (edges[d][side] != PatchEdge::Pole) continue;
-      const std::size_t a = side ? n[d] - 1 : 0;
-      for (std::size_t b = 1; b < n[1 - d]; ++b)
-        require(distance(edge_point(surface, d, a, b), edge_point(surface, d, a, 0), 3) <= 1e-9 * size,
-                std::string("edge ") + edge_name(side, d ? "j" : "i") + " is a pole, but its points do not " +
-                    "coincide (point " + std::to_string(b) + ")");
+      const std::size_t apart = first_apart(surface, d, side ? n[d] - 1 : 0, size);
+      require(apart == 0, std::string("edge ") + edge_name(side, d ? "j" : "i") + " is a pole, but its points do " +
+                              "not coincide (point " + std::to_string(apart) + ")");
     }
   // A pole's own points coincide by definition; its pairs are left out of the checks below.
   auto on_pole = [&](int d, std::size_t a) {
@@ -334,7 +341,7 @@ Grid3 hyperbolic_3d(const Grid2& surface, const Hyperbolic3dOptions& given) {
       poles.push_back(std::move(pole));
     }
 
-  auto tangents = [&] {
+  auto tangents = [&](std::size_t layer) {
     for (std::size_t i = 0; i < ni; ++i)
       for (std::size_t j = 0; j < nj; ++j) {
         const std::size_t k = patch.index(i, j);
@@ -354,13 +361,16 @@ Grid3 hyperbolic_3d(const Grid2& surface, const Hyperbolic3dOptions& given) {
       for (std::size_t k : pole.ring) sum = sum + normal[k], mean_area += area[k];
       mean_area /= double(pole.ring.size());
       const double length = internal::norm(sum);
-      if (!(length > 1e-9 * mean_area * double(pole.ring.size())))
-        throw MeshingError("the ring around a pole has no mean normal (its normals cancel): the surface around "
-                           "the pole is not a cap");
+      if (!(length > 1e-9 * mean_area * double(pole.ring.size()))) {
+        const std::string what = "the ring around a pole has no mean normal (its normals cancel)";
+        if (layer == 0) throw InputError(what + ": the surface around the pole is not a cap");
+        throw MeshingError(what + " at layer " + std::to_string(layer) + ": use more surface points around and "
+                           "beside the pole, or march a smaller distance");
+      }
       for (std::size_t k : pole.row) normal[k] = (mean_area / length) * sum, area[k] = mean_area;
     }
   };
-  tangents();
+  tangents(0);
   for (std::size_t i = 0; i < ni; ++i)
     for (std::size_t j = 0; j < nj; ++j) {
       const std::size_t k = patch.index(i, j);
@@ -397,7 +407,7 @@ Grid3 hyperbolic_3d(const Grid2& surface, const Hyperbolic3dOptions& given) {
   const ProgressCallback no_progress;  // the parallel sweeps report nothing; layers do
 
   for (std::size_t l = 0; l + 1 < layers; ++l) {
-    if (l > 0) tangents();
+    if (l > 0) tangents(l);
     const double target = options.distances[l];
     const double ds = target - (l ? options.distances[l - 1] : 0.0);
     // Chan & Steger's layer scaling: no smoothing on the first layer, growing outward.
@@ -539,9 +549,11 @@ Grid3 hyperbolic_3d(const Grid2& surface, const Hyperbolic3dOptions& given) {
       cylindrical(pole.beyond, z2, rho2);
       if (!(rho2 > rho1 && rho1 > 0)) continue;
       const double bend = 2 * (z1 - z2) / (rho2 * rho2 - rho1 * rho1);
-      // Never behind its ring, never less than half a step ahead of the last layer.
-      const double shift = std::max(fraction * fraction * std::max(z1 + 0.5 * bend * rho1 * rho1, z1),
-                                    0.5 * ds - internal::dot(rhs[k0], axis));
+      // Only ever back from the straight step (the paraboloid through two coarse rings far off the
+      // axis overshoots it: 5 times the layer distance on a 5-point meridian), never behind the
+      // ring, never less than half a step ahead of the last layer.
+      const double fit = std::min(std::max(z1 + 0.5 * bend * rho1 * rho1, z1), 0.0);
+      const double shift = std::max(fraction * fraction * fit, 0.5 * ds - internal::dot(rhs[k0], axis));
       const V3 moved = straight + shift * axis;
       for (std::size_t k : pole.row) {
         marched[k] += internal::dot(moved - next[k], axis);

@@ -322,17 +322,19 @@ def airfoil_grid(airfoil: Airfoil, topology: str = "C", ni: int = 350, nj: int |
             met = f"not met; with nj = {nj} the grid folds: {error}"
             break
         before = None if result is None else growth
-        result, growth = trial, trial.report()["max_normal_growth"]
-        if growth <= max_growth - 1:
+        trial_growth = trial.report()["max_normal_growth"]
+        if result is None or trial_growth < growth:  # keep the best grid: a retry may come out worse
+            result, growth = trial, trial_growth
+        if trial_growth <= max_growth - 1:
             met = "met"
             break
-        if before is not None and before - growth < 0.5 * (before - (max_growth - 1)):
+        if before is not None and before - trial_growth < 0.5 * (before - (max_growth - 1)):
             # Less than half the excess went: the geometry sets the growth here, not the layer count
             # (an O-grid's sharp trailing edge: 0.21, 0.16, 0.15, 0.14 at 66, 190, 500, 1208 points).
-            met = f"not met; it fell only from {before:.4f} with more points"
+            met = f"not met; it fell only to {trial_growth:.4f} from {before:.4f} with more points"
             break
         # Ratios fall about like 1 / nj: ask for the excess back, at least two points more.
-        more = nj + max(2, math.ceil(nj * (growth - (max_growth - 1)) / (max_growth - 1)))
+        more = nj + max(2, math.ceil(nj * (trial_growth - (max_growth - 1)) / (max_growth - 1)))
         if more > MAX_LAYERS:
             # Where the geometry, not the layer count, sets the growth (a sharp trailing edge's
             # corner line) the estimate runs away: 278 geometric points asked 7817, refused.
@@ -355,7 +357,7 @@ def _airfoil_grid(airfoil: Airfoil, topology: str, ni: int, nj: int, first_cell:
     if interior_control not in INTERIOR_CONTROLS:
         raise InputError(f"interior_control must be one of {', '.join(INTERIOR_CONTROLS)}, got {interior_control!r}")
     if not (isinstance(ni, (int, np.integer)) and isinstance(nj, (int, np.integer)) and ni >= 21 and nj >= 5):
-        raise InputError(f"ni must be >= 21 and nj >= 5, got {ni} x {nj}")
+        raise InputError(f"ni and nj must be whole numbers, ni >= 21 and nj >= 5, got {ni!r} x {nj!r}")
     chord = airfoil.chord
     if not (first_cell > 0 and farfield > 0):
         raise InputError("first_cell and farfield must be positive (chords)")

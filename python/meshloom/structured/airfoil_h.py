@@ -14,7 +14,7 @@ leave the edges along the bisector of the corner there, and the surface piece be
 Hermite blending, so over that piece grid lines leave the wall orthogonally with the requested
 first cell; in the nose and tail pieces the lines follow the edge lines, so the first cell there
 is smaller and the lines lean (about 40 degrees at the edges): by 10-30 % for first cells up to
-1e-4 chords, a third at 1e-3 and up to half at 1e-2 (NACA 0006-23021 on 81-350 points, farfields
+1e-4 chords, 10-35 % at 1e-3 and up to half at 1e-2 (NACA 0006-23021 on 81-350 points, farfields
 5-50; report()["first_cell_min"] says how much). An H-grid's cells at
 the leading edge are skewed by about half the corner angle there (90 degrees between the cut and
 the surface): the price of the topology.

@@ -788,8 +788,9 @@ def _block_layers(layers: int | None, nj: int, first_cell: float, thickness: flo
                          f"{first_cell:g} chords those do not fit in {thickness:g} chords")
             return fit
     if first_cell * (n - 1) >= thickness:
+        change = "fewer o_layers" if layers is not None else "a smaller first_cell"
         raise InputError(f"first cell {first_cell:g} chords cannot grow over {n} {kind}-block points to "
-                         f"o_thickness {thickness:g} chords: use a thicker {kind} block or fewer o_layers")
+                         f"o_thickness {thickness:g} chords: use a thicker {kind} block or {change}")
     return n
 
 

@@ -129,10 +129,12 @@ def elliptic_3d(grid, *, periodic=(False, False, False), control: str = "initial
     decay, first = non_negative_number(wall_decay, "wall_decay"), non_negative_number(first_cell, "first_cell")
     if not isinstance(wall_control, str) or wall_control not in WALL_CONTROLS:
         raise InputError(f"wall_control must be one of {', '.join(WALL_CONTROLS)}, got {wall_control!r}")
-    if (isinstance(hold_layers, bool) or not isinstance(hold_layers, (int, np.integer))
-            or abs(hold_layers) >= 2 ** 31):
-        raise InputError(f"hold_layers must be an integer below 2**31 (layers held off each wall), "
-                         f"got {hold_layers!r}")
+    if isinstance(hold_layers, bool) or not isinstance(hold_layers, (int, np.integer)):
+        raise InputError(f"hold_layers must be an integer (layers held off each wall), got {hold_layers!r}")
+    if hold_layers < 1:
+        raise InputError(f"hold_layers must be >= 1 (layers held off each wall), got {hold_layers}")
+    if hold_layers >= 2 ** 31:
+        raise InputError(f"hold_layers must be an integer below 2**31, got {hold_layers}")
     with progress_callback(progress, int(np.prod(np.shape(points)[:3]))) as callback:
         out = _s.elliptic_3d(points, [bool(f) for f in flags], control == "initial", int(smoothing_passes),
                              float(tolerance), int(max_iterations), callback, faces, decay, first, slides,

@@ -31,15 +31,18 @@ its first cell's edge off the face's discrete normal and the first-cell height a
 """
 from __future__ import annotations
 
+import math
 from pathlib import Path
 
 import numpy as np
 
+from .._core import InputError
 from .hyperbolic import layer_distances
 from .hyperbolic_3d import hyperbolic_3d
 from .stretching import tanh_one_sided
 
-__all__ = ["twisted_shell", "sheared_annulus", "perturbed_bump", "first_cells", "line_turns", "plot_wall_cases",
+__all__ = ["twisted_shell", "sheared_annulus", "perturbed_bump", "first_cells", "solved_points", "line_turns",
+           "plot_wall_cases",
            "plot_hold_cases", "CASES", "sheared_box", "sheared_sector", "SLIDING_CASES", "plot_sliding_cases"]
 
 
@@ -63,6 +66,8 @@ def sheared_annulus(ni: int = 33, nj: int = 17, nk: int = 9, first_cell: float =
     """(ni, nj, nk, 3) points of the sheared annulus, clockwise in i so that the block is
     right-handed; the first and last i-planes are the same points (its periodic cut). z is uniform,
     or clustered to z = 0 with a first spacing ``first_z`` if that is > 0."""
+    if not (math.isfinite(first_z) and 0 <= first_z < 1):
+        raise InputError(f"first_z must be in [0, 1) (0: uniform in z), got {first_z!r}")
     z = tanh_one_sided(nk, first_z) if first_z > 0 else np.linspace(0, 1, nk)
     u, s = np.linspace(0, 1, ni), tanh_one_sided(nj, first_cell / 2)
     U, S, Z = np.meshgrid(u, s, z, indexing="ij")
@@ -119,6 +124,17 @@ def first_cells(points, face: str = "kmin", periodic=(False, False, False)) -> d
     height = (normal * edge).sum(-1)
     angle = np.degrees(np.arccos(np.clip(height / np.linalg.norm(edge, axis=-1), -1, 1)))
     return {"angle_deg": angle, "height": height}
+
+
+def solved_points(shape, face: str, layers: int = 1, periodic=(False, False, False)) -> np.ndarray:
+    """(ni, nj, nk) bool mask of the points a solve with ``face`` held ``layers`` deep moves: off
+    the boundary faces (a periodic cut's copy left out) and beyond the held layers."""
+    axis, side = _FACES[face]
+    mask = np.zeros(tuple(shape[:3]), bool)
+    keep = [slice(0, -1) if periodic[a] else slice(1, -1) for a in range(3)]
+    keep[axis] = slice(layers + 1, -1) if side == 0 else slice(1, -(layers + 1))
+    mask[tuple(keep)] = True
+    return mask
 
 
 def line_turns(points, periodic=(False, False, False)) -> np.ndarray:
@@ -206,11 +222,7 @@ def plot_hold_cases(path: str | Path, layers: int = 8) -> Path:
         p0 = build()
         held = elliptic_3d(p0, periodic=periodic, walls={face}, wall_control="hold", max_iterations=300)
         controlled = elliptic_3d(p0, periodic=periodic, walls={face}, max_iterations=300)
-        axis = _FACES[face][0]
-        solved = np.zeros(p0.shape[:3], bool)
-        keep = [slice(0, -1) if periodic[a] else slice(1, -1) for a in range(3)]
-        keep[axis] = slice(2, -1)
-        solved[tuple(keep)] = True
+        solved = solved_points(p0.shape, face, 1, periodic)
         cut, (a, b) = _SECTIONS[name]
         for col, (p, label) in enumerate(((p0, "initial"), (held.grid.points, "held"),
                                           (controlled.grid.points, "wall control"))):

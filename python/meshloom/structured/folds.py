@@ -6,9 +6,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from .._core import MeshingError
-from .grid import StructuredGrid
-from .quality import grid_quality
+from .._arrays import real_array
+from .._core import InputError, MeshingError
 
 __all__ = ["folded_mask", "folded_cells", "fold_count", "check_unfolded"]
 
@@ -19,12 +18,13 @@ def folded_mask(fields: dict) -> np.ndarray:
 
 
 def folded_cells(points: np.ndarray) -> np.ndarray:
-    """(i, j) of the folded cells of an (ni, nj, 2) block: the corner Jacobians of grid_quality (the
-    centre one is their mean, so it cannot be the only non-positive one), computed here alone: the
-    whole quality report cost as much as marching an airfoil grid."""
-    p = np.asarray(points, dtype=float)
-    if p.ndim != 3 or p.shape[-1] != 2:
-        return np.argwhere(folded_mask(grid_quality(StructuredGrid(p)).fields))
+    """(i, j) of the folded cells of a planar (ni, nj, 2) block (InputError for any other shape): the
+    corner Jacobians of grid_quality (the centre one is their mean, so it cannot be the only
+    non-positive one), computed here alone: the whole quality report cost as much as marching an
+    airfoil grid."""
+    p = real_array(points, "block points", ndim=3, last=(2,))
+    if p.shape[0] < 2 or p.shape[1] < 2:
+        raise InputError(f"block points: a block needs at least 2 x 2 points, got {p.shape[0]} x {p.shape[1]}")
     a, b, c, d = p[:-1, :-1], p[1:, :-1], p[1:, 1:], p[:-1, 1:]  # corners (0,0), (1,0), (1,1), (0,1)
 
     def cross(u, v):

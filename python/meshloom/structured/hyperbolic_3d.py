@@ -45,8 +45,9 @@ def hyperbolic_3d(surface, distances, *, periodic=(False, False), edges="free", 
         to the neighbour's direction at the outer layer), "constant-x", "-y", "-z" (the edge
         stays on that symmetry plane; its points must lie on one) or "pole": the edge is one point
         (a sphere's or a body of revolution's axis in longitude-latitude order; the other direction
-        must be periodic). The pole marches along its ring's mean normal, the first cell exactly,
-        moving further out onto its layer's smooth continuation through the ring. A free edge whose
+        must be periodic, with at least two rings beside each pole). The pole marches along its
+        ring's mean normal by the layer distances, falling back further out toward its layer's
+        smooth continuation where the ring lags (a sharp tip). A free edge whose
         points coincide across a periodic direction is a pole.
     dissipation: Chan-Steger smoothing coefficient, as in ``hyperbolic``.
     volume_smoothing: neighbour-averaging passes of the cell volumes per layer.

@@ -116,3 +116,20 @@ def test_an_elliptic_fold_says_what_to_change_in_airfoil_grid_terms(topology, kw
                                                     r"folded cell .*method 'hyperbolic'.*first_cell"):
         airfoil_grid(naca(code), topology, method="elliptic", **kw)
     airfoil_grid(naca(code), topology, method="hyperbolic", **{k: v for k, v in kw.items() if k != "interior_control"})
+
+
+def test_max_growth_returns_the_best_grid_built_when_a_retry_comes_out_worse(monkeypatch):
+    from meshloom.structured import airfoil_grids
+
+    real, growths, built = airfoil_grids._airfoil_grid, iter([0.30, 0.31]), []
+
+    def worse_on_retry(airfoil, nj, **kw):  # the retry's grid grows more than the first one
+        grid = real(airfoil, nj=nj, **kw)
+        grid.report = (lambda g: lambda: {"max_normal_growth": g})(next(growths))
+        built.append(grid)
+        return grid
+
+    monkeypatch.setattr(airfoil_grids, "_airfoil_grid", worse_on_retry)
+    result = airfoil_grid(naca("0012", n=101), "C", ni=81, first_cell=1e-3, farfield=5, max_growth=1.2)
+    assert len(built) == 2 and result is built[0]
+    assert f"nj = {result.grid.index_shape[1]} (max normal growth 0.3000" in result.notes[-1]

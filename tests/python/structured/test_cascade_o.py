@@ -152,3 +152,10 @@ def test_the_default_block_layers_fit_a_large_first_cell(topology):
     # An o_layers the user gives is used as given, or refused.
     with pytest.raises(meshloom.InputError, match="cannot grow over 24"):
         cascade_grid("2412", 0.8, stagger=0, topology=topology, nj=49, first_cell=5e-3, o_layers=24)
+
+
+def test_a_first_cell_too_large_for_the_default_o_block_asks_for_a_smaller_one():
+    # Fewer default layers cannot fit either: the message must not ask for fewer o_layers.
+    with pytest.raises(meshloom.InputError, match="thicker O block or a smaller first_cell") as error:
+        cascade_grid("2412", 0.8, stagger=0, topology="O", first_cell=0.05)
+    assert "o_layers" not in str(error.value)

@@ -17,16 +17,6 @@ CASES = {name: (build, face, periodic) for name, (build, face, periodic, _) in w
 CASES["sphere-band"] = (_band, "kmin", (True, False, False))
 
 
-def _solved(shape, axis, layers, periodic):
-    """Mask of the points the solve moves: off the boundary faces (a periodic cut's copy left out)
-    and beyond the held layers."""
-    mask = np.zeros(shape[:3], bool)
-    keep = [slice(0, -1) if periodic[a] else slice(1, -1) for a in range(3)]
-    keep[axis] = slice(layers + 1, -1)
-    mask[tuple(keep)] = True
-    return mask
-
-
 @pytest.mark.parametrize("layers", [1, 3])
 @pytest.mark.parametrize("name", sorted(CASES))
 def test_held_layers_stay_bit_identical_and_the_field_beyond_kinks_less(name, layers, corner_jacobians):
@@ -39,7 +29,7 @@ def test_held_layers_stay_bit_identical_and_the_field_beyond_kinks_less(name, la
     assert r.converged and r.residual < 1e-8
     np.testing.assert_array_equal(np.take(p, range(layers + 1), axis=axis), np.take(p0, range(layers + 1), axis=axis))
     assert (corner_jacobians(p) > 0).all()
-    solved = _solved(p0.shape, axis, layers, periodic)
+    solved = wx.solved_points(p0.shape, face, layers, periodic)
     assert np.abs(p - p0)[solved].max() > 1e-5  # solved, not copied
     assert r.held_points == solved.sum() // (p0.shape[axis] - 2 - layers) * layers
     # The result reports the held first cells: the initial grid's lean and heights, exactly.
@@ -96,6 +86,7 @@ def test_sliding_sides_next_to_a_held_wall_keep_the_held_slab(corner_jacobians):
     (dict(walls="kmin", wall_control="hold", hold_layers=1.5), "hold_layers must be an integer"),
     (dict(walls="kmin", wall_control="hold", hold_layers=True), "hold_layers must be an integer"),
     (dict(walls="kmin", wall_control="hold", hold_layers=2 ** 40), "hold_layers must be an integer below"),
+    (dict(walls="kmin", wall_control="hold", hold_layers=-2 ** 40), "hold_layers must be >= 1"),
     (dict(walls="kmin", wall_control="hold", hold_layers=7), r"k wall leave no free interior layer \(k has 9 points, "
                                                              r"10 needed\)"),
     (dict(walls={"kmin", "kmax"}, wall_control="hold", hold_layers=4), "k walls leave no free interior layer"),
@@ -133,3 +124,18 @@ def test_plot_hold_cases_writes_a_picture(tmp_path):
     path = wx.plot_hold_cases(tmp_path / "hold.png", layers=4)
     assert path.exists() and path.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
     assert path.stat().st_size > 20_000  # three rows of grid lines, not an empty canvas
+
+
+def test_solved_points_leave_out_the_boundary_and_the_held_layers():
+    mask = wx.solved_points((6, 7, 8), "kmin", 2)
+    assert mask.sum() == 4 * 5 * 4 and not mask[..., :3].any() and mask[1:-1, 1:-1, 3:-1].all()
+    top = wx.solved_points((6, 7, 8), "kmax", 2)
+    assert top.sum() == 4 * 5 * 4 and not top[..., -3:].any() and top[1:-1, 1:-1, 1:-3].all()
+    ring = wx.solved_points((9, 5, 5), "jmin", 1, (True, False, False))
+    assert ring[0].any() and not ring[-1].any()  # the periodic copy left out, the cut plane kept
+
+
+@pytest.mark.parametrize("first_z", [-0.1, float("nan"), 1.0])
+def test_sheared_annulus_refuses_a_bad_first_z(first_z):
+    with pytest.raises(meshloom.InputError, match="first_z"):
+        wx.sheared_annulus(first_z=first_z)

@@ -30,3 +30,13 @@ def test_a_dart_cell_counts_although_its_centre_jacobian_is_positive():
         check_unfolded(p, "test block", "advice")
     with pytest.raises(meshloom.InputError):
         check_unfolded(p, "test block", "advice", error=meshloom.InputError)
+
+
+def test_only_planar_blocks_are_checked():
+    cube = np.stack(np.meshgrid(*[np.arange(4.0)] * 3, indexing="ij"), axis=-1)
+    with pytest.raises(meshloom.InputError, match="block points"):
+        check_unfolded(cube, "b", "a")
+    with pytest.raises(meshloom.InputError, match="at least 2 x 2 points"):
+        folded_cells(block()[:1])
+    with pytest.raises(meshloom.InputError, match="NaN"):
+        folded_cells(np.full((3, 3, 2), np.nan))

@@ -117,14 +117,11 @@ def test_whole_sphere_marches_through_its_poles(hex_jacobians):
     g = hx.sphere(64, 33, 41, 1e-3, 2.0)
     p = g.points
     assert p.shape == (65, 33, 41, 3) and hex_jacobians(p).min() > 0 and g.quality().folded == 0
-    # Each pole stays one point, on the axis, at the first-cell height exactly and within 1 % of
-    # each layer's distance (further out it follows its layer onto the axis).
+    # Each pole stays one point, on the axis, at exactly each layer distance.
     for j, sign in ((0, -1.0), (-1, 1.0)):
         assert np.abs(p[:, j] - p[:1, j]).max() == 0.0
         assert np.abs(p[0, j, :, :2]).max() < 1e-12
-        assert sign * p[0, j, 1, 2] == pytest.approx(1.0 + d[0], rel=1e-12)
-        assert np.abs(sign * p[0, j, 1:, 2] - 1.0 - d).max() < 0.01 * d.max()
-        assert (np.abs(sign * p[0, j, 1:, 2] - 1.0 - d) / d).max() < 0.01
+        assert np.allclose(sign * p[0, j, 1:, 2], 1.0 + d, rtol=1e-12)
     # Every point within 1.5 % of its layer's distance (the latitude band's own tolerance is 2 %),
     # the rings next to the poles included: averaging volumes into the pole drove them 16 % ahead.
     r = np.linalg.norm(p, axis=-1)
@@ -157,6 +154,42 @@ def test_ogive_body_marches_from_its_sharp_nose_tip(hex_jacobians):
     mid = np.argmin(np.abs(p[0, :, 0, 0] - 5.0))
     radius = np.hypot(p[:-1, mid, 1:, 1], p[:-1, mid, 1:, 2])
     assert np.allclose(radius, 0.5 + d, rtol=0.02) and np.ptp(radius, axis=0).max() < 1e-9
+
+
+@pytest.mark.parametrize("n_lat", [5, 6, 7])
+def test_a_pole_beside_coarse_rings_does_not_run_ahead_of_its_layer(n_lat):
+    # The paraboloid through two rings far off the axis overshot it: 5 times the layer distance
+    # on a 5-point meridian, with no fold to tell.
+    d = layer_distances(21, 1e-3, 1.0)
+    p = hyperbolic_3d(hx.sphere_surface(16, n_lat), d, periodic=(True, False)).points
+    assert np.allclose(-p[0, 0, 1:, 2], 1.0 + d, rtol=1e-12) and np.allclose(p[0, -1, 1:, 2], 1.0 + d, rtol=1e-12)
+
+
+def test_poles_on_i_edges_march_as_on_j_edges():
+    d = layer_distances(21, 1e-3, 1.0)
+    s = hx.sphere_surface(32, 17)
+    along_j = hyperbolic_3d(s, d, periodic=(True, False)).points
+    # The same sphere with i and j swapped (j around, i along the meridian; the normal flipped back
+    # by reversing the meridian so that r_i x r_j still points out).
+    along_i = hyperbolic_3d(s.transpose(1, 0, 2)[::-1], d, periodic=(False, True)).points
+    assert np.abs(along_i[-1, :, 1:, 2] - along_i[-1, :1, 1:, 2]).max() == 0.0  # the pole stays one point
+    assert np.allclose(along_i[-1, 0, 1:, 2], -1.0 - d, rtol=1e-12)  # the south pole, at i_max now
+    r_i, r_j = np.linalg.norm(along_i, axis=-1), np.linalg.norm(along_j, axis=-1)
+    assert np.abs(np.sort(r_i[:, :-1].ravel()) - np.sort(r_j[:-1].ravel())).max() < 0.03
+
+
+def test_a_pole_needs_two_rings_beside_it():
+    with pytest.raises(meshloom.InputError, match="a pole needs two rings of points beside it: 4 points in j"):
+        hyperbolic_3d(hx.sphere_surface(16, 4), layer_distances(5, 1e-3, 0.05), periodic=(True, False))
+
+
+def test_a_pole_found_by_itself_and_a_named_one_share_one_tolerance():
+    d = layer_distances(11, 1e-3, 0.2)
+    s = hx.sphere_surface(16, 9)
+    s[:, 0, 0] += 1e-11 * np.arange(16)  # round-off scatter of the south pole
+    found = hyperbolic_3d(s, d, periodic=(True, False)).points
+    named = hyperbolic_3d(s, d, periodic=(True, False), edges={"j_min": "pole", "j_max": "pole"}).points
+    assert np.array_equal(found, named)
 
 
 def test_a_collapsed_edge_across_a_periodic_direction_is_a_pole():

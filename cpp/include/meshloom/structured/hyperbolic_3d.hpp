@@ -21,11 +21,11 @@
 // (the point marches in the plane; its off-plane neighbour is the mirror image of the inner one),
 // or are a pole: an edge collapsed to one point across a periodic direction (a sphere's or a body
 // of revolution's axis, the surface in longitude-latitude order). A pole has no surface normal of
-// its own: it marches along the area-weighted mean normal of its ring (the next line), the first
-// cell exactly, and is a fixed end of the implicit sweeps across it; further out it moves onto its
-// layer's smooth continuation through the ring (around a sharp tip the ring lags). A free edge whose
-// points coincide across a periodic direction is taken as a pole; any other zero surface normal
-// is an InputError.
+// its own: it marches along the area-weighted mean normal of its ring (the next line) by the layer
+// distances, a fixed end of the implicit sweeps across it; where its ring lags (around a sharp tip)
+// it falls back, further out, toward the layer's smooth continuation through the ring. A free edge
+// whose points coincide across a periodic direction is taken as a pole; any other zero surface
+// normal is an InputError.
 #include <vector>
 
 #include "meshloom/progress.hpp"
