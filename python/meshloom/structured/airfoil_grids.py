@@ -357,7 +357,7 @@ def _airfoil_grid(airfoil: Airfoil, topology: str, ni: int, nj: int, first_cell:
     if interior_control not in INTERIOR_CONTROLS:
         raise InputError(f"interior_control must be one of {', '.join(INTERIOR_CONTROLS)}, got {interior_control!r}")
     if not (isinstance(ni, (int, np.integer)) and isinstance(nj, (int, np.integer)) and ni >= 21 and nj >= 5):
-        raise InputError(f"ni and nj must be whole numbers, ni >= 21 and nj >= 5, got {ni!r} x {nj!r}")
+        raise InputError(f"ni must be a whole number >= 21 and nj one >= 5, got {ni!r} x {nj!r}")
     chord = airfoil.chord
     if not (first_cell > 0 and farfield > 0):
         raise InputError("first_cell and farfield must be positive (chords)")

@@ -80,7 +80,7 @@ def test_max_growth_keeps_a_built_grid_when_the_retries_cannot_meet_it(code, top
     (dict(dissipation="a"), "dissipation must be a number"), (dict(wake_points=-3), "wake_points must be at least 2"),
     (dict(wake_points=1.5), "wake_points must be an integer"),
     (dict(first_cell="thin", max_growth=1.2), "first_cell must be a number"),
-    (dict(ni=81.5), "ni and nj must be whole numbers"),
+    (dict(ni=81.5), "ni must be a whole number"),
 ])
 def test_bad_numbers_are_input_errors(kw, message):
     # Each was a TypeError, a ValueError or an error naming an internal function.
