@@ -58,7 +58,7 @@ def _faces(walls, label: str = "walls") -> list[int]:
 
 def elliptic_3d(grid, *, periodic=(False, False, False), control: str = "initial", smoothing_passes: int = 5,
                 tolerance: float = 1e-8, max_iterations: int = 200, walls=(), first_cell: float = 0.0,
-                wall_decay: float = 0.4, sliding=(), sliding_edges: bool = False,
+                wall_decay: float | None = None, sliding=(), sliding_edges: bool = False,
                 sliding_margin: float = 0.0, wall_control: str = "hilgenstock-white", hold_layers: int = 1,
                 progress: ProgressArg = None) -> Elliptic3DResult:
     """Solve the 3-D elliptic grid equations from ``grid`` (a StructuredGrid or float64
@@ -72,15 +72,15 @@ def elliptic_3d(grid, *, periodic=(False, False, False), control: str = "initial
         "jmax", "kmin", "kmax" (e.g. ``{"kmin"}`` for a grid built off a body surface at k = 0).
         Grid lines leave those faces along the wall normal, their first cell ``first_cell`` high
         (0 keeps the initial grid's heights); the corrections decay as exp(-wall_decay (l - 1)) with
-        l the index off the wall. Points on a face's edges, where two walls meet, or where the wall
-        turns by more than 60 degrees are left to the interior equations.
+        l the index off the wall (wall_decay 0.4 when not given). Points on a face's edges, where two
+        walls meet, or where the wall turns by more than 60 degrees are left to the interior equations.
     wall_control: "hilgenstock-white" (the default) controls the walls as above; "hold" keeps the
         first ``hold_layers`` interior layers off each wall face exactly where ``grid`` has them (a
         hyperbolic boundary layer keeps its first-cell heights and angles bit for bit) and solves the
         rest with the interior control. Where two held walls meet both slabs are held; sliding points
         inside a held slab stay too (the slab's last layer is a fixed edge of the sliding face).
         ``wall_angle_max_deg`` and ``first_cell_max_error`` (0) then report the held first cells;
-        ``first_cell`` must stay 0 and ``wall_decay`` is not used.
+        ``first_cell`` must stay 0 and ``wall_decay`` not be given.
     hold_layers: layers held off each wall face under "hold" (>= 1, leaving at least one free
         interior layer between opposite held walls); only with "hold".
     sliding: faces (same names as ``walls``, none of them a wall or a periodic direction's face)
@@ -103,7 +103,7 @@ def elliptic_3d(grid, *, periodic=(False, False, False), control: str = "initial
     direction (4 if periodic), unknown or repeated faces, a wall or sliding face on a periodic
     direction, a face both sliding and a wall, a negative first_cell or wall_decay, a non-boolean
     sliding_edges or a sliding_margin outside [0, 1), an unknown wall_control, "hold" without walls
-    or with a first_cell, a hold_layers below 1, too large for the grid or given without "hold";
+    or with a first_cell or a wall_decay, a hold_layers below 1, too large for the grid or given without "hold";
     MeshingError if the iteration cannot avoid folding a cell.
     """
     points = grid.points if isinstance(grid, StructuredGrid) else grid
@@ -126,9 +126,12 @@ def elliptic_3d(grid, *, periodic=(False, False, False), control: str = "initial
         raise InputError(f"sliding_margin must be in [0, 1), got {sliding_margin!r}")
     if not slides and (sliding_edges or margin > 0):
         raise InputError("sliding_edges and sliding_margin act on sliding faces: give them with sliding=...")
-    decay, first = non_negative_number(wall_decay, "wall_decay"), non_negative_number(first_cell, "first_cell")
     if not isinstance(wall_control, str) or wall_control not in WALL_CONTROLS:
         raise InputError(f"wall_control must be one of {', '.join(WALL_CONTROLS)}, got {wall_control!r}")
+    if wall_control == "hold" and wall_decay is not None:
+        raise InputError("wall_decay: held walls have no corrections to decay (leave wall_decay out with hold)")
+    decay = non_negative_number(0.4 if wall_decay is None else wall_decay, "wall_decay")
+    first = non_negative_number(first_cell, "first_cell")
     if isinstance(hold_layers, bool) or not isinstance(hold_layers, (int, np.integer)):
         raise InputError(f"hold_layers must be an integer (layers held off each wall), got {hold_layers!r}")
     if hold_layers < 1:

@@ -87,6 +87,7 @@ def test_sliding_sides_next_to_a_held_wall_keep_the_held_slab(corner_jacobians):
     (dict(walls="kmin", wall_control="hold", hold_layers=True), "hold_layers must be an integer"),
     (dict(walls="kmin", wall_control="hold", hold_layers=2 ** 40), "hold_layers must be an integer below"),
     (dict(walls="kmin", wall_control="hold", hold_layers=-2 ** 40), "hold_layers must be >= 1"),
+    (dict(walls="kmin", wall_control="hold", wall_decay=0.4), "wall_decay: held walls have no corrections"),
     (dict(walls="kmin", wall_control="hold", hold_layers=7), r"k wall leave no free interior layer \(k has 9 points, "
                                                              r"10 needed\)"),
     (dict(walls={"kmin", "kmax"}, wall_control="hold", hold_layers=4), "k walls leave no free interior layer"),
