@@ -7,6 +7,7 @@
 #include "elliptic_3d_cases.hpp"
 #include "meshloom/errors.hpp"
 #include "meshloom/structured/elliptic_3d.hpp"
+#include "meshloom/structured/hyperbolic_3d.hpp"
 
 using namespace meshloom;
 using namespace meshloom::structured;
@@ -171,4 +172,52 @@ TEST(Elliptic3d, LinearIterationsPerSolveStayBoundedWhenTheGridDoubles) {
     per_solve[s] = double(r.linear_iterations) / (3.0 * r.iterations);
   }
   EXPECT_LT(per_solve[1], 1.5 * per_solve[0]);
+}
+
+// A grid with poles (hyperbolic_3d off a whole sphere): the cells at the axis have collapsed
+// corners, which are not folds; the solve smooths it with the poles fixed.
+TEST(Elliptic3d, GridWithPolesIsSmoothed) {
+  const std::size_t n_lon = 24, n_lat = 13;
+  Grid2 s(n_lon, n_lat, 3);
+  for (std::size_t i = 0; i < n_lon; ++i)
+    for (std::size_t j = 0; j < n_lat; ++j) {
+      const double lon = 2 * M_PI * double(i) / double(n_lon), lat = -M_PI / 2 + M_PI * double(j) / double(n_lat - 1);
+      const bool pole = j == 0 || j + 1 == n_lat;
+      double* p = s.at(i, j);
+      p[0] = pole ? 0.0 : std::cos(lat) * std::cos(lon);
+      p[1] = pole ? 0.0 : std::cos(lat) * std::sin(lon);
+      p[2] = pole ? (j == 0 ? -1.0 : 1.0) : std::sin(lat);
+    }
+  Hyperbolic3dOptions h;
+  for (int l = 1; l <= 12; ++l) h.distances.push_back(0.01 * (std::pow(1.3, l) - 1) / 0.3);
+  h.periodic_i = true;
+  h.j_min = h.j_max = PatchEdge::Pole;
+  const Grid3 g = hyperbolic_3d(s, h);
+  Elliptic3dOptions o;
+  o.periodic = {true, false, false};
+  const auto r = elliptic_3d(g, o);
+  EXPECT_TRUE(r.converged);
+  double moved = 0;
+  for (std::size_t i = 0; i < g.ni; ++i)
+    for (std::size_t k = 0; k < g.nk; ++k)
+      for (std::size_t j : {std::size_t(0), n_lat - 1})
+        for (int x = 0; x < 3; ++x) EXPECT_EQ(r.grid.at(i, j, k)[x], g.at(i, j, k)[x]);  // the poles stay
+  for (std::size_t q = 0; q < g.xyz.size(); ++q) moved = std::max(moved, std::abs(r.grid.xyz[q] - g.xyz[q]));
+  EXPECT_GT(moved, 1e-4);  // the interior is solved, not returned as given
+  // No cell folds: every corner not on the collapsed axis keeps its sign.
+  for (std::size_t i = 0; i + 1 < r.grid.ni; ++i)
+    for (std::size_t j = 1; j + 2 < r.grid.nj; ++j)
+      for (std::size_t k = 0; k + 1 < r.grid.nk; ++k) {
+        const double* a = r.grid.at(i, j, k);
+        const double* b = r.grid.at(i + 1, j, k);
+        const double* c = r.grid.at(i, j + 1, k);
+        const double* d = r.grid.at(i, j, k + 1);
+        const double e[3][3] = {{b[0] - a[0], b[1] - a[1], b[2] - a[2]},
+                                {c[0] - a[0], c[1] - a[1], c[2] - a[2]},
+                                {d[0] - a[0], d[1] - a[1], d[2] - a[2]}};
+        const double det = e[0][0] * (e[1][1] * e[2][2] - e[1][2] * e[2][1]) -
+                           e[0][1] * (e[1][0] * e[2][2] - e[1][2] * e[2][0]) +
+                           e[0][2] * (e[1][0] * e[2][1] - e[1][1] * e[2][0]);
+        EXPECT_GT(det, 0) << i << ", " << j << ", " << k;
+      }
 }

@@ -47,6 +47,7 @@ struct Solver {
   std::vector<Vec3> p;     // grid points, flat (i * n1 + j) * n2 + k
   std::vector<Vec3> ctl;   // P, Q, R per point
   std::vector<long> unknown;  // per flat index of a master point: its unknown number, or -1
+  double collapsed = 0;       // an edge this short is collapsed (a pole's line): its corners are not tested
 
   std::size_t at(std::size_t i, std::size_t j, std::size_t k) const { return (i * n[1] + j) * n[2] + k; }
   // The one stored copy of a point: a periodic direction's last plane is its first.
@@ -176,7 +177,8 @@ struct Solver {
 
   // Corner Jacobians of cell (i, j, k): the triple product of its three edges at each corner,
   // signed so that all eight are positive for a right-handed cell, negative for a left-handed one.
-  // Returns the smallest and the largest.
+  // Returns the smallest and the largest. A corner on a collapsed edge (a pole's cells, marched by
+  // hyperbolic_3d: boundary points that coincide) is zero by construction, not folded, and left out.
   std::pair<double, double> corner_jacobians(std::size_t i, std::size_t j, std::size_t k) const {
     double lo = 1e300, hi = -1e300;
     for (int c = 0; c < 8; ++c) {
@@ -190,6 +192,7 @@ struct Solver {
         e[d] = sub(p[at(i + std::size_t(f[0]), j + std::size_t(f[1]), k + std::size_t(f[2]))], o);
         if (b[d]) sign = -sign;
       }
+      if (std::min({dot(e[0], e[0]), dot(e[1], e[1]), dot(e[2], e[2])}) <= collapsed * collapsed) continue;
       const double jac = sign * dot(e[0], cross(e[1], e[2]));
       lo = std::min(lo, jac);
       hi = std::max(hi, jac);
@@ -311,6 +314,7 @@ Elliptic3dResult elliptic_3d(const Grid3& initial, const Elliptic3dOptions& o) {
       scale = std::max(scale, std::abs(S.p[q][x]));
     }
   }
+  S.collapsed = 1e-12 * scale;
   for (std::size_t d = 0; d < 3; ++d) {
     if (!S.periodic[d]) continue;
     for (std::size_t i = 0; i < S.n[0]; ++i)

@@ -99,8 +99,9 @@ def elliptic_3d(grid, *, periodic=(False, False, False), control: str = "initial
         far off square). Where it clamps, lines do not meet the face at 90 degrees.
     Iterates until the relative residual is below ``tolerance`` or ``max_iterations`` is reached
     (check ``converged``; with walls, ``wall_angle_max_deg`` and ``first_cell_max_error`` give the
-    wall targets reached). Raises InputError for a folded initial grid, fewer than 3 points in a
-    direction (4 if periodic), unknown or repeated faces, a wall or sliding face on a periodic
+    wall targets reached). Raises InputError for a folded initial grid (a cell corner on a
+    collapsed edge, such as the cells at a pole of a ``hyperbolic_3d`` grid, is not a fold), fewer
+    than 3 points in a direction (4 if periodic), unknown or repeated faces, a wall or sliding face on a periodic
     direction, a face both sliding and a wall, a negative first_cell or wall_decay, a non-boolean
     sliding_edges or a sliding_margin outside [0, 1), an unknown wall_control, "hold" without walls
     or with a first_cell or a wall_decay, a hold_layers below 1, too large for the grid or given without "hold";

@@ -187,3 +187,15 @@ def test_dirichlet_cut_keeps_a_kink_that_the_periodic_cut_removes():
     periodic = elliptic_3d(p0, periodic=(True, False, False), control="none").grid.points
     assert kink(dirichlet) > 3
     assert kink(periodic) == pytest.approx(1, rel=1e-6)
+
+
+@pytest.mark.parametrize("walls", [dict(), dict(walls="kmin"), dict(walls="kmin", wall_control="hold")])
+def test_grids_with_poles_are_smoothed_with_the_poles_fixed(walls):
+    from meshloom.structured import hyperbolic_examples as hx
+
+    g = hx.sphere(32, 17, 17, 1e-2, 1.0)  # hyperbolic_3d through both poles: collapsed corners at the axis
+    r = elliptic_3d(g, periodic=(True, False, False), max_iterations=300, **walls)
+    p, p0 = r.grid.points, g.points
+    assert r.converged and r.grid.quality().folded == 0
+    assert np.array_equal(p[:, [0, -1]], p0[:, [0, -1]])  # the poles' lines stay
+    assert np.abs(p - p0).max() > 1e-3  # the rest is solved
