@@ -526,12 +526,12 @@ Grid3 hyperbolic_3d(const Grid2& surface, const Hyperbolic3dOptions& given) {
       marched[k] += scale * h;
       next[k] = r[k] + rhs[k];
     }
-    // A pole's straight step keeps it at exactly the layer's distance, right near the wall; but the
-    // ring around a sharp tip (an ogive's nose) fans out sideways and lags the axis, so further out
-    // the straight pole leaves a spike in the layer (the outer layer met the axis at 39 degrees
-    // instead of 90). There the pole moves, with the layer fraction, to the layer's own smooth
-    // continuation onto the axis: the paraboloid z = z0 - k rho^2 / 2 through its ring and the
-    // next ring (second-order exact on a sphere).
+    // A pole's straight step keeps it at exactly the layer's distance; but the ring around a sharp
+    // tip (an ogive's nose) fans out sideways and lags the axis, so further out the straight pole
+    // leaves a spike in the layer (the outer layer met the axis at 39 degrees instead of 90). Where
+    // the layer's own smooth continuation onto the axis, the paraboloid z = z0 - k rho^2 / 2
+    // through its ring and the next ring, lies behind the straight step, the pole falls back
+    // toward it, weighted by the layer fraction squared (none near the wall).
     for (const Pole& pole : poles) {
       const std::size_t k0 = pole.row[0];
       const V3 axis = (1.0 / area[k0]) * normal[k0], straight = next[k0];

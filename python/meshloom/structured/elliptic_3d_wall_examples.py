@@ -42,8 +42,8 @@ from .hyperbolic_3d import hyperbolic_3d
 from .stretching import tanh_one_sided
 
 __all__ = ["twisted_shell", "sheared_annulus", "perturbed_bump", "first_cells", "solved_points", "line_turns",
-           "plot_wall_cases",
-           "plot_hold_cases", "CASES", "sheared_box", "sheared_sector", "SLIDING_CASES", "plot_sliding_cases"]
+           "plot_wall_cases", "plot_hold_cases", "CASES", "sheared_box", "sheared_sector", "SLIDING_CASES",
+           "plot_sliding_cases"]
 
 
 def twisted_shell(n: int = 17, nk: int = 17, first_cell: float = 0.02, twist: float = 0.6,
