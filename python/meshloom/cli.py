@@ -496,7 +496,7 @@ def build_parser() -> argparse.ArgumentParser:
                         "and its wake to the outlet inside an H block")
     p.add_argument("--o-thickness", type=float, default=None,
                    help="O and C topologies: thickness of the block around the blade, chords [0.1; a C block "
-                        "that folds at the outlet plane at 0.1 is built 0.05 thick, with a note]")
+                        "that folds at the outlet plane at 0.1 is built 0.05 (then 0.025) thick, with a note]")
     p.add_argument("--linear", action="store_true",
                    help="linear TFI only (no Hermite blending: walls not orthogonal, first cell approximate)")
     p.add_argument("--periodic-shift", default="auto", metavar="auto|none|M|M1,M2",
