@@ -12,7 +12,8 @@ void bind_elliptic(py::module_& m) {
                           int max_iterations, py::object progress, const std::string& wall_mode, double wall_decay,
                           const std::string& interior_source, const std::vector<std::string>& sliding,
                           const std::string& linear_solver, std::array<std::size_t, 2> wall_range,
-                          int smoothing_passes_q) {
+                          int smoothing_passes_q, const std::vector<std::array<long, 3>>& translated_pairs,
+                          std::array<double, 2> translation, std::array<std::size_t, 2> wall_range_top) {
     auto grid = to_grid2(initial, "initial grid");
     structured::EllipticOptions o;
     o.periodic_i = periodic_i;
@@ -28,6 +29,12 @@ void bind_elliptic(py::module_& m) {
     o.progress = python_progress(progress);
     o.wall_decay = wall_decay;
     o.wall_range = wall_range;
+    o.wall_range_top = wall_range_top;
+    o.translation = translation;
+    for (const auto& pair : translated_pairs) {
+      if (pair[0] < 0 || pair[1] < 0) throw InputError("translated_pairs: first and last must be >= 0");
+      o.translated_pairs.push_back({std::size_t(pair[0]), std::size_t(pair[1]), pair[2]});
+    }
     if (wall_mode == "hilgenstock-white")
       o.wall_mode = structured::WallControl::HilgenstockWhite;
     else if (wall_mode == "hold")
@@ -75,10 +82,12 @@ void bind_elliptic(py::module_& m) {
      py::arg("max_iterations"), py::arg("progress"), py::arg("wall_mode") = "hilgenstock-white",
      py::arg("wall_decay") = 0.4, py::arg("interior_source") = "initial", py::arg("sliding") = std::vector<std::string>{},
      py::arg("linear_solver") = "multigrid", py::arg("wall_range") = std::array<std::size_t, 2>{0, 0},
-     py::arg("smoothing_passes_q") = -1,
+     py::arg("smoothing_passes_q") = -1, py::arg("translated_pairs") = std::vector<std::array<long, 3>>{},
+     py::arg("translation") = std::array<double, 2>{0, 0}, py::arg("wall_range_top") = std::array<std::size_t, 2>{0, 0},
      "Elliptic (Winslow) solve from a float64 (ni, nj, 2) initial grid (copied); wall_mode 'hilgenstock-white' | "
      "'hold', interior_source 'initial' | 'thomas-middlecoff', sliding: sides among 'i_min', 'i_max', 'j_min', "
-     "'j_max'; linear_solver 'direct' | 'multigrid'; wall_range (i0, i1): the wall part of j = 0 ((0, 0): all). Returns a dict with points (float64 (ni, nj, 2)), iterations, factorizations, residual, "
+     "'j_max'; linear_solver 'direct' | 'multigrid'; wall_range (i0, i1): the wall part of j = 0 ((0, 0): all); translated_pairs [(first, last, offset)]: j = 0 "
+     "points first..last + translation are j = nj - 1 points + offset; wall_range_top: the wall part of j = nj - 1 ((0, 0): none). Returns a dict with points (float64 (ni, nj, 2)), iterations, factorizations, residual, "
      "initial_residual, converged, wall_angle_max_deg, first_cell_max_error, multigrid, krylov_iterations.");
 }
 

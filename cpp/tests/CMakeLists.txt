@@ -28,6 +28,7 @@ add_executable(meshloom_tests
   test_elliptic_3d_mixed.cpp
   test_edge_curve.cpp
   test_elliptic_thin.cpp
+  test_elliptic_translated.cpp
   test_cgns.cpp
 )
 target_link_libraries(meshloom_tests PRIVATE meshloom::meshloom GTest::gtest_main)

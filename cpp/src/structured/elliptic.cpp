@@ -25,7 +25,13 @@ struct Solver {
   std::size_t ni = 0, nj = 0, wake = 0;
   bool periodic = false, cut_free = true;
   std::vector<double> x, y, P, Q;
-  std::vector<long> unknown;  // per flat index of a master point: its unknown number, or -1
+  std::vector<long> unknown;  // per flat index of a master point (and its copies): its unknown number, or -1
+  // Translated periodic pairs: per i of j = 0, the partner column on j = nj - 1, or -1 (empty: none).
+  // Below each paired j = 0 point a ghost (i, -1) holds its partner's j = nj - 2 neighbour moved
+  // back by the translation (tx, ty), stored after the grid's points.
+  std::vector<long> below;
+  double tx = 0, ty = 0;
+  std::size_t ghost(std::size_t i) const { return ni * nj + i; }
 
   std::size_t at(std::size_t i, std::size_t j) const { return i * nj + j; }
   // The one stored copy of a point: periodic column ni-1 is column 0, and the upper wake half of
@@ -37,9 +43,10 @@ struct Solver {
   }
   // Neighbour (i, j) of a stencil: i wraps for periodic grids, and j = -1 (below a lower wake-cut
   // point) crosses the cut to the mirrored column of the upper wake half, where xi and eta keep
-  // their orientation: (i + di, -1) is (ni - 1 - i - di, 1).
+  // their orientation: (i + di, -1) is (ni - 1 - i - di, 1); below a translated pair it is the ghost.
   std::size_t node(long i, long j) const {
     if (periodic) i = ((i % long(ni - 1)) + long(ni - 1)) % long(ni - 1);
+    if (j < 0 && !below.empty()) return ghost(std::size_t(i));
     if (j < 0) {
       i = long(ni) - 1 - i;
       j = -j;
@@ -155,6 +162,14 @@ struct Solver {
           y[q] = y[m];
         }
       }
+    for (std::size_t i = 0; i < below.size(); ++i)
+      if (below[i] >= 0) {
+        const std::size_t partner = std::size_t(below[i]), copy = at(partner, nj - 1), g = ghost(i);
+        x[copy] = x[at(i, 0)] + tx;
+        y[copy] = y[at(i, 0)] + ty;
+        x[g] = x[at(partner, nj - 2)] - tx;
+        y[g] = y[at(partner, nj - 2)] - ty;
+      }
   }
   // Twice the signed area of cell (i, j) from its diagonals.
   double cell_area(std::size_t i, std::size_t j) const {
@@ -239,8 +254,9 @@ EllipticResult elliptic_2d(const Grid2& initial, const EllipticOptions& o) {
   require(o.wake_points == 0 || (o.wake_points >= 2 && 2 * o.wake_points < ni),
           "wake_points must be at least 2 and less than half of ni (" + std::to_string(ni) + ")");
   require(!o.periodic_i || ni >= 4, "a periodic grid needs at least 4 i-lines");
-  S.x.resize(ni * nj);
-  S.y.resize(ni * nj);
+  const bool translated = !o.translated_pairs.empty();
+  S.x.resize(ni * nj + (translated ? ni : 0));  // ghosts below the translated pairs after the points
+  S.y.resize(S.x.size());
   double scale = 0;
   for (std::size_t q = 0; q < ni * nj; ++q) {
     S.x[q] = initial.xyz[2 * q];
@@ -256,6 +272,28 @@ EllipticResult elliptic_2d(const Grid2& initial, const EllipticOptions& o) {
     require(gap(S.at(i, 0), S.at(ni - 1 - i, 0)) <= 1e-9 * scale,
             "wake cut: point " + std::to_string(i) + " of j = 0 does not coincide with point " +
                 std::to_string(ni - 1 - i));
+  if (translated) {
+    require(o.wake_points == 0 && !o.periodic_i, "translated_pairs are for a grid without a wake or branch cut");
+    require(std::isfinite(o.translation[0]) && std::isfinite(o.translation[1]), "translation must be finite");
+    S.tx = o.translation[0];
+    S.ty = o.translation[1];
+    S.below.assign(ni, -1);
+    for (const auto& pair : o.translated_pairs) {
+      const std::string name = "translated pair (" + std::to_string(pair.first) + ", " + std::to_string(pair.last) +
+                               ", offset " + std::to_string(pair.offset) + ")";
+      require(pair.first <= pair.last && pair.last < ni, name + ": need first <= last < ni (" + std::to_string(ni) + ")");
+      require(long(pair.first) + pair.offset >= 0 && long(pair.last) + pair.offset < long(ni),
+              name + ": its partners run past the ends of j = nj - 1");
+      for (std::size_t i = pair.first; i <= pair.last; ++i) {
+        require(S.below[i] < 0, name + ": point " + std::to_string(i) + " of j = 0 is in another pair too");
+        S.below[i] = long(i) + pair.offset;
+        const std::size_t partner = S.at(std::size_t(S.below[i]), nj - 1), q = S.at(i, 0);
+        require(std::hypot(S.x[q] + S.tx - S.x[partner], S.y[q] + S.ty - S.y[partner]) <= 1e-9 * scale,
+                name + ": point " + std::to_string(i) + " of j = 0 moved by the translation is not point " +
+                    std::to_string(S.below[i]) + " of j = nj - 1");
+      }
+    }
+  }
   S.sync_copies();  // copies exactly equal, not just within the tolerance
   double sign = 0;
   for (std::size_t i = 0; i + 1 < ni; ++i)
@@ -275,6 +313,14 @@ EllipticResult elliptic_2d(const Grid2& initial, const EllipticOptions& o) {
           "wall_range: need i0 + 2 <= i1 < ni (" + std::to_string(ni) + "), got (" + std::to_string(o.wall_range[0]) +
               ", " + std::to_string(o.wall_range[1]) + ")");
   require(!ranged || (wake == 0 && !S.periodic), "wall_range is for a grid without a wake or branch cut");
+  // Without a range all of j = 0 would be wall, its periodic parts too.
+  require(!translated || !o.wall_control || ranged, "translated_pairs under wall control need wall_range (the wall part of j = 0)");
+  const bool top_ranged = o.wall_range_top[0] != 0 || o.wall_range_top[1] != 0;
+  require(!top_ranged || (o.wall_range_top[0] + 2 <= o.wall_range_top[1] && o.wall_range_top[1] < ni),
+          "wall_range_top: need i0 + 2 <= i1 < ni (" + std::to_string(ni) + "), got (" +
+              std::to_string(o.wall_range_top[0]) + ", " + std::to_string(o.wall_range_top[1]) + ")");
+  require(!top_ranged || (wake == 0 && !S.periodic), "wall_range_top is for a grid without a wake or branch cut");
+  require(!top_ranged || o.wall_control, "wall_range_top picks a wall for wall control, which is off");
   // The range's end points are where the wall meets the fixed part of j = 0: corners, left out.
   const std::size_t wall_first = ranged ? o.wall_range[0] + 1 : wake ? wake : (S.periodic ? 0 : 1);
   const std::size_t wall_last = ranged ? o.wall_range[1] - 1 : wake ? ni - 1 - wake : ni - 2;  // inclusive
@@ -282,31 +328,47 @@ EllipticResult elliptic_2d(const Grid2& initial, const EllipticOptions& o) {
   const bool hilgenstock = o.wall_control && o.wall_mode == WallControl::HilgenstockWhite;
 
   // The wall's first line: per wall point its normal side and the requested height (the trailing-
-  // edge corners of a C-grid, where the normal is undefined, are not wall points).
+  // edge corners of a C-grid, where the normal is undefined, are not wall points). A wall on
+  // j = nj - 1 (`top`) counts its lines from there: line m off the wall is j = nj - 1 - m.
   struct WallPoint {
     std::size_t i, c, n, e, w;
     double side, height, kp = 0, kq = 0;  // kp, kq: first-line displacement per unit P, Q
+    bool top = false;
+    std::vector<double> reach;            // per line m off the wall: the scaling of P0 (see below)
   };
+  auto line_j = [&](const WallPoint& p, std::size_t m) { return p.top ? nj - 1 - m : m; };
   std::vector<WallPoint> wall;
   const double corner_turn = 60 * M_PI / 180;  // turn of the wall's direction that makes a corner
-  for (std::size_t i = wall_first; i <= wall_last; ++i) {
+  auto add_wall_point = [&](std::size_t i, bool top) {
     const long I = long(i);
-    // A held branch cut's wall point cannot move its first line: it is not under wall control.
-    if (S.periodic && !o.periodic_cut && i == 0) continue;
-    WallPoint p{i, S.at(i, 0), S.at(i, 1), S.node(I + 1, 0), S.node(I - 1, 0), 1, 0};
+    const std::size_t j = top ? nj - 1 : 0, jn = top ? nj - 2 : 1;
+    WallPoint p{i, S.at(i, j), S.at(i, jn), top ? S.at(i + 1, j) : S.node(I + 1, 0),
+                top ? S.at(i - 1, j) : S.node(I - 1, 0), 1, 0};
+    p.top = top;
     // A corner of the wall (a blunt trailing edge's base corners) has no normal to hold its line
     // to: its line is left to the interior equations, as a C-grid's trailing-edge corners are.
     const double ax = S.x[p.c] - S.x[p.w], ay = S.y[p.c] - S.y[p.w], bx = S.x[p.e] - S.x[p.c], by = S.y[p.e] - S.y[p.c];
-    if (ax * bx + ay * by < std::cos(corner_turn) * std::hypot(ax, ay) * std::hypot(bx, by)) continue;
+    if (ax * bx + ay * by < std::cos(corner_turn) * std::hypot(ax, ay) * std::hypot(bx, by)) return;
     const double tx = S.x[p.e] - S.x[p.w], ty = S.y[p.e] - S.y[p.w], tl = std::hypot(tx, ty);
     const double cross = tx * (S.y[p.n] - S.y[p.c]) - ty * (S.x[p.n] - S.x[p.c]);
     p.side = cross >= 0 ? 1 : -1;  // the normal on the grid's side of the wall
     p.height = o.first_cell > 0 ? o.first_cell : std::abs(cross) / tl;
     wall.push_back(p);
+  };
+  for (std::size_t i = wall_first; i <= wall_last; ++i) {
+    // A held branch cut's wall point cannot move its first line: it is not under wall control.
+    if (S.periodic && !o.periodic_cut && i == 0) continue;
+    add_wall_point(i, false);
   }
   if (ranged && o.wall_control && wall.empty())
     throw InputError("wall_range (" + std::to_string(o.wall_range[0]) + ", " + std::to_string(o.wall_range[1]) +
                      "): no point between its ends can be under wall control (all corners)");
+  const std::size_t bottom_walls = wall.size();
+  if (top_ranged)
+    for (std::size_t i = o.wall_range_top[0] + 1; i < o.wall_range_top[1]; ++i) add_wall_point(i, true);
+  if (top_ranged && wall.size() == bottom_walls)
+    throw InputError("wall_range_top (" + std::to_string(o.wall_range_top[0]) + ", " +
+                     std::to_string(o.wall_range_top[1]) + "): no point between its ends can be under wall control (all corners)");
   // Lean along the wall tangent and height along the normal of a wall point's first line.
   auto first_line = [&](const WallPoint& p, double& lean, double& height) {
     const double tx = S.x[p.e] - S.x[p.w], ty = S.y[p.e] - S.y[p.w], tl = std::hypot(tx, ty);
@@ -346,6 +408,8 @@ EllipticResult elliptic_2d(const Grid2& initial, const EllipticOptions& o) {
     require(!(S.periodic && !along_i), "sliding: i = 0 and i = ni-1 of a periodic grid are its branch cut");
     require(!(side == Side::JMin && wake > 0), "sliding: j = 0 of a C-grid holds its wake cut");
     require(!(side == Side::JMin && o.wall_control), "sliding: j = 0 is under wall control (set wall_control false)");
+    require(!(side == Side::JMax && top_ranged), "sliding: j = nj - 1 is under wall control (wall_range_top)");
+    require(!(along_i && translated), "sliding: j = 0 and j = nj - 1 hold translated periodic pairs");
     Polyline line;
     line.closed = along_i && S.periodic;
     const std::size_t count = along_i ? ni : nj, fixed = side == Side::IMin ? 0 : side == Side::IMax ? ni - 1
@@ -373,14 +437,28 @@ EllipticResult elliptic_2d(const Grid2& initial, const EllipticOptions& o) {
   S.unknown.assign(ni * nj, -1);
   std::vector<std::size_t> points;  // (i, j) flat index of each unknown
   const std::size_t i_first = S.periodic ? 0 : 1;
+  // A translated pair's j = 0 points strictly inside its range (its ends are corners of the block).
+  std::vector<char> paired_inside(ni, 0);
+  for (const auto& pair : o.translated_pairs)
+    for (std::size_t i = pair.first + 1; i < pair.last; ++i) paired_inside[i] = 1;
   for (std::size_t i = i_first; i + 1 < ni; ++i)
     for (std::size_t j = 0; j + 1 < nj; ++j) {
       const bool cut = j == 0 && wake > 0 && i >= 1 && i + 1 < wake;
-      if ((j == 0 && !(cut && o.periodic_cut)) || held[S.at(i, j)] || sliding[S.at(i, j)]) continue;
+      const bool free_j0 = (cut && o.periodic_cut) || paired_inside[i];
+      if ((j == 0 && !free_j0) || held[S.at(i, j)] || sliding[S.at(i, j)]) continue;
       if (S.periodic && i == 0 && !o.periodic_cut) continue;
       S.unknown[S.at(i, j)] = long(points.size());
       points.push_back(S.at(i, j));
     }
+  if (translated) {
+    S.unknown.resize(S.x.size(), -1);
+    for (std::size_t i = 0; i < ni; ++i)
+      if (S.below[i] >= 0) {  // the copy on j = nj - 1 and the ghost are their masters' unknowns
+        const std::size_t partner = std::size_t(S.below[i]);
+        S.unknown[S.at(partner, nj - 1)] = S.unknown[S.at(i, 0)];
+        S.unknown[S.ghost(i)] = S.unknown[S.at(partner, nj - 2)];
+      }
+  }
   const std::size_t n = points.size();
   require(n > 0, "elliptic_2d: the grid has no interior points to solve for");
   std::vector<Solver::Stencil> stencils(n);
@@ -389,8 +467,22 @@ EllipticResult elliptic_2d(const Grid2& initial, const EllipticOptions& o) {
   // Interior control, then smoothed P along eta and Q along xi.
   S.P.assign(ni * nj, 0.0);
   S.Q.assign(ni * nj, 0.0);
-  if (o.interior_control && o.interior_source == InteriorControl::InitialGrid)
+  if (o.interior_control && o.interior_source == InteriorControl::InitialGrid) {
     for (std::size_t k = 0; k < n; ++k) S.inverse_control(stencils[k], S.P[points[k]], S.Q[points[k]]);
+    // Smoothed, a translated pair's point takes the mean control of its neighbours across the
+    // pair: its own would keep the initial grid's kink there (an algebraic grid's lines meet the
+    // periodic line at an angle), and across thin cells that kink is worth P ~ gamma / alpha ~
+    // 1e2-1e3, which the smoothing spread into the field (NACA 6412 passage: points slid 0.19
+    // chords and folded). Unsmoothed (smoothing_passes 0) the initial grid's control is kept.
+    for (std::size_t i = 0; i < ni && o.smoothing_passes > 0; ++i)
+      if (paired_inside[i] && S.unknown[S.at(i, 0)] >= 0) {
+        const std::size_t q = S.at(i, 0), up = S.at(i, 1), down = S.at(std::size_t(S.below[i]), nj - 2);
+        const bool u = S.unknown[up] >= 0, d = S.unknown[down] >= 0;
+        if (!u && !d) continue;
+        S.P[q] = u && d ? 0.5 * (S.P[up] + S.P[down]) : u ? S.P[up] : S.P[down];
+        S.Q[q] = u && d ? 0.5 * (S.Q[up] + S.Q[down]) : u ? S.Q[up] : S.Q[down];
+      }
+  }
   if (o.interior_control && o.interior_source == InteriorControl::ThomasMiddlecoff) S.thomas_middlecoff();
   for (std::size_t k = 0; k < n; ++k)
     if (!std::isfinite(S.P[points[k]]) || !std::isfinite(S.Q[points[k]]))
@@ -422,41 +514,44 @@ EllipticResult elliptic_2d(const Grid2& initial, const EllipticOptions& o) {
   // initial grid that already meets the wall targets then starts near its fixed point there.
   if (hilgenstock && o.interior_control && o.interior_source == InteriorControl::InitialGrid)
     for (const auto& p : wall)
-      for (std::size_t j = 1; j + 1 < nj; ++j) {
-        const std::size_t q = S.at(p.i, j);
-        S.P[q] = decay[j] * P_exact[q] + (1 - decay[j]) * S.P[q];
-        S.Q[q] = decay[j] * Q_exact[q] + (1 - decay[j]) * S.Q[q];
+      for (std::size_t m = 1; m + 1 < nj; ++m) {
+        const std::size_t q = S.at(p.i, line_j(p, m));
+        S.P[q] = decay[m] * P_exact[q] + (1 - decay[m]) * S.P[q];
+        S.Q[q] = decay[m] * Q_exact[q] + (1 - decay[m]) * S.Q[q];
       }
   const std::vector<double> P_base = S.P, Q_base = S.Q;
   // P acts through alpha = |r_eta|^2, which grows by orders of magnitude off a wall: P0 is scaled
   // by alpha(first line) / alpha so that its push, not its value, decays into the field.
-  std::vector<double> p_reach(ni * nj, 0.0);
   if (hilgenstock)
-    for (const auto& p : wall) {
-      const double a1 = S.metrics(S.stencil(p.i, 1)).alpha;
-      for (std::size_t j = 1; j + 1 < nj; ++j)
-        p_reach[S.at(p.i, j)] = std::min(1.0, a1 / S.metrics(S.stencil(p.i, j)).alpha);
+    for (auto& p : wall) {
+      const double a1 = S.metrics(S.stencil(p.i, line_j(p, 1))).alpha;
+      p.reach.assign(nj, 0.0);
+      for (std::size_t m = 1; m + 1 < nj; ++m)
+        p.reach[m] = std::min(1.0, a1 / S.metrics(S.stencil(p.i, line_j(p, m))).alpha);
     }
   // The gains that turn the first line's lean and height error into corrections of P0 and Q0: its
   // displacement per unit P0 (along the wall) and Q0 (off it). Near a wall the rows are dominated
-  // by their eta neighbours, so the grid line i responds like a chain: -u_j + n_j u_{j+1} +
-  // s_j u_{j-1} = -f_j, f_j the push of the decayed correction on point j, u = 0 at both ends.
+  // by their eta neighbours, so the grid line i responds like a chain: -u_m + n_m u_{m+1} +
+  // s_m u_{m-1} = -f_m over the lines m off the wall, f_m the push of the decayed correction on
+  // line m, u = 0 at both ends. A wall on j = nj - 1 turns Q's sign (its lines leave toward -eta).
   const std::size_t nw = hilgenstock ? wall.size() : 0;
   std::vector<double> sub(nj), diag(nj), sup(nj), fp(nj), fq(nj);
   for (std::size_t k = 0; k < nw; ++k) {
     auto& p = wall[k];
     const double tx = S.x[p.e] - S.x[p.w], ty = S.y[p.e] - S.y[p.w], tl = std::hypot(tx, ty);
-    for (std::size_t j = 1; j + 1 < nj; ++j) {
-      const auto st = S.stencil(p.i, j);
+    const double dir = p.top ? -1 : 1;
+    for (std::size_t j = 1; j + 1 < nj; ++j) {  // j: the line's number m off the wall
+      const auto st = S.stencil(p.i, line_j(p, j));
       const auto m = S.metrics(st);
       const auto r = S.row(st);
       const double d = 2 * (m.alpha + m.gamma);
-      sub[j] = r.s;
+      sub[j] = p.top ? r.n : r.s;
       diag[j] = -1;
-      sup[j] = r.n;
+      sup[j] = p.top ? r.s : r.n;
       fp[j] = m.alpha / (2 * d) * ((S.x[st.e] - S.x[st.w]) * tx + (S.y[st.e] - S.y[st.w]) * ty) / tl * decay[j] *
-              p_reach[S.at(p.i, j)];
-      fq[j] = m.gamma / (2 * d) * p.side * (tx * (S.y[st.n] - S.y[st.s]) - ty * (S.x[st.n] - S.x[st.s])) / tl * decay[j];
+              p.reach[j];
+      fq[j] = dir * m.gamma / (2 * d) * p.side * (tx * (S.y[st.n] - S.y[st.s]) - ty * (S.x[st.n] - S.x[st.s])) / tl *
+              decay[j];
       fp[j] = -fp[j];
       fq[j] = -fq[j];
     }
@@ -488,13 +583,21 @@ EllipticResult elliptic_2d(const Grid2& initial, const EllipticOptions& o) {
       S.x[points[k]] = v(Eigen::Index(k));
       S.y[points[k]] = v(Eigen::Index(k + n));
     }
-    for (std::size_t k = 0; k < nw; ++k) {
-      const double p0 = v(wall_at + Eigen::Index(k)) / wall[k].kp, q0 = v(wall_at + Eigen::Index(nw + k)) / wall[k].kq;
+    // Both walls of a passage may act on one column: reset, then add each wall's part.
+    for (std::size_t k = 0; k < nw; ++k)
       for (std::size_t j = 1; j + 1 < nj; ++j) {
         const std::size_t q = S.at(wall[k].i, j);
+        S.P[q] = P_base[q];
+        S.Q[q] = Q_base[q];
+      }
+    for (std::size_t k = 0; k < nw; ++k) {
+      const auto& p = wall[k];
+      const double p0 = v(wall_at + Eigen::Index(k)) / p.kp, q0 = v(wall_at + Eigen::Index(nw + k)) / p.kq;
+      for (std::size_t m = 1; m + 1 < nj; ++m) {
+        const std::size_t q = S.at(p.i, line_j(p, m));
         if (S.unknown[q] < 0) continue;
-        S.P[q] = P_base[q] + p0 * decay[j] * p_reach[q];
-        S.Q[q] = Q_base[q] + q0 * decay[j];
+        S.P[q] += p0 * decay[m] * p.reach[m];
+        S.Q[q] += (p.top ? -q0 : q0) * decay[m];
       }
     }
     for (std::size_t k = 0; k < ns; ++k) {
@@ -600,7 +703,7 @@ EllipticResult elliptic_2d(const Grid2& initial, const EllipticOptions& o) {
     for (std::size_t k = 0; k < n; ++k) {
       const std::size_t i = points[k] / nj, j = points[k] % nj;
       position[k] = {long(i), long(j)};
-      cut_open[k] = (wake > 0 && j == 0) || (S.periodic && i == 0);
+      cut_open[k] = ((wake > 0 || translated) && j == 0) || (S.periodic && i == 0);
     }
     const std::vector<long> order = internal::nested_dissection(position, cut_open);
     for (std::size_t p = 0; p < n; ++p) dissection.indices()(Eigen::Index(order[p])) = int(p);
@@ -651,7 +754,8 @@ EllipticResult elliptic_2d(const Grid2& initial, const EllipticOptions& o) {
   index.ni = S.periodic ? ni - 1 : ni;
   index.nj = nj;
   index.periodic = S.periodic;
-  index.unknown.assign(S.unknown.begin(), S.unknown.begin() + long(index.ni * nj));
+  index.unknown.assign(index.ni * nj, -1);  // masters only: a translated copy is not a second point of a line
+  for (std::size_t k = 0; k < n; ++k) index.unknown[points[k]] = long(k);
   if (wake > 0) {
     index.partner.assign(index.ni, -1);
     for (std::size_t i = 1; i + 1 < wake; ++i)

@@ -47,7 +47,8 @@ def elliptic(grid, *, periodic_i: bool = False, wake_points: int = 0, wall_contr
              first_cell: float = 0.0, periodic_cut: bool = True, interior_control: bool | str = True,
              smoothing_passes: int | tuple[int, int] = 5, wall_decay: float = 0.4, sliding: tuple[str, ...] = (),
              linear_solver: str = "multigrid", tolerance: float = 1e-8, max_iterations: int = 200,
-             wall_range: tuple[int, int] | None = None, progress: ProgressArg = None) -> EllipticResult:
+             wall_range: tuple[int, int] | None = None, wall_range_top: tuple[int, int] | None = None,
+             translated_pairs=(), translation=(0.0, 0.0), progress: ProgressArg = None) -> EllipticResult:
     """Solve the elliptic grid equations from ``grid`` (a StructuredGrid or float64 (ni, nj, 2) array).
 
     periodic_i: O-grid, the first and last i-lines are the same points (the branch cut).
@@ -72,6 +73,15 @@ def elliptic(grid, *, periodic_i: bool = False, wake_points: int = 0, wall_contr
     wall_range: (i0, i1), the wall part of j = 0 (its end points, where the wall meets the rest of
         j = 0, are corners and left out); the rest of j = 0 stays fixed, e.g. an airfoil H block's
         cuts. None: all of j = 0 but its ends and a wake cut (grids with no cut only).
+    wall_range_top: (i0, i1), a wall on j = nj - 1 under the same wall control (a cascade passage's
+        second blade; its end points are corners, left out). None: j = nj - 1 stays fixed.
+    translated_pairs: periodic pairs one ``translation`` (x, y) apart, as (first, last, offset)
+        triples: point i of j = 0 (first <= i <= last) plus the translation is point i + offset of
+        j = nj - 1 (a cascade passage's periodic lines, matched with an index offset). The j = 0
+        points strictly inside a range are solved through the pair (their stencils reach the
+        partner's neighbours, the j = nj - 1 points follow one translation away), so grid lines
+        cross the periodic boundary smoothly; the ranges' end points stay. Under wall control
+        ``wall_range`` must then say which part of j = 0 is wall.
     periodic_cut: False holds the cut points where they are (a Dirichlet cut: lecture 3.4's kink, or
         an O-grid's cut from a sharp trailing edge; its wall point is then not under wall control
         and not in ``wall_angle_max_deg``/``first_cell_max_error``).
@@ -96,11 +106,20 @@ def elliptic(grid, *, periodic_i: bool = False, wake_points: int = 0, wall_contr
             raise InputError(f"sliding sides are {', '.join(SIDES)}; got {side!r}")
     if wall_range is None:
         wall_range = (0, 0)
-    elif (np.shape(wall_range) != (2,) or not all(isinstance(i, (int, np.integer)) and not isinstance(i, bool)
-                                                    and i >= 0 for i in wall_range)):
+    elif not _index_pair(wall_range):
         raise InputError(f"wall_range must be two non-negative integers (i0, i1), got {wall_range!r}")
     elif wall == "none":
         raise InputError("wall_range picks the wall part of j = 0 for wall control, which is off (wall_control none)")
+    if wall_range_top is None:
+        wall_range_top = (0, 0)
+    elif not _index_pair(wall_range_top):
+        raise InputError(f"wall_range_top must be two non-negative integers (i0, i1), got {wall_range_top!r}")
+    elif wall == "none":
+        raise InputError("wall_range_top picks a wall on j = nj - 1 for wall control, which is off (wall_control none)")
+    pairs = _translated_pairs(translated_pairs)
+    move = np.asarray(translation, dtype=float) if np.shape(translation) == (2,) else None
+    if move is None or not np.all(np.isfinite(move)):
+        raise InputError(f"translation must be two finite numbers (x, y), got {translation!r}")
     if linear_solver not in LINEAR_SOLVERS:
         raise InputError(f"linear_solver must be one of {', '.join(LINEAR_SOLVERS)}, got {linear_solver!r}")
     with progress_callback(progress, int(np.prod(np.shape(points)[:2]))) as callback:
@@ -110,11 +129,29 @@ def elliptic(grid, *, periodic_i: bool = False, wake_points: int = 0, wall_contr
                              wall_decay=float(wall_decay),
                              interior_source="thomas-middlecoff" if interior == "thomas-middlecoff" else "initial",
                              sliding=sides, linear_solver=linear_solver,
-                             wall_range=(int(wall_range[0]), int(wall_range[1])), smoothing_passes_q=int(q_passes))
+                             wall_range=(int(wall_range[0]), int(wall_range[1])), smoothing_passes_q=int(q_passes),
+                             translated_pairs=pairs, translation=(float(move[0]), float(move[1])),
+                             wall_range_top=(int(wall_range_top[0]), int(wall_range_top[1])))
     return EllipticResult(StructuredGrid(out["points"], name=name), int(out["iterations"]),
                           int(out["factorizations"]), float(out["residual"]), float(out["initial_residual"]),
                           bool(out["converged"]), float(out["wall_angle_max_deg"]), float(out["first_cell_max_error"]),
                           bool(out["multigrid"]), int(out["krylov_iterations"]))
+
+
+def _index_pair(value) -> bool:
+    return np.shape(value) == (2,) and all(_count(i) for i in value)
+
+
+def _translated_pairs(value) -> list[tuple[int, int, int]]:
+    """(first, last, offset) triples: first, last non-negative, offset any integer."""
+    out = []
+    for pair in value:
+        ok = np.shape(pair) == (3,) and all(isinstance(v, (int, np.integer)) and not isinstance(v, bool) for v in pair)
+        if not ok or pair[0] < 0 or pair[1] < 0:
+            raise InputError(f"translated_pairs must be (first, last, offset) triples of integers, first and last "
+                             f">= 0, got {pair!r}")
+        out.append((int(pair[0]), int(pair[1]), int(pair[2])))
+    return out
 
 
 def _count(value) -> bool:

@@ -34,6 +34,14 @@
 //    `wake_points` points of j = 0 coincide) are solved through as periodic conditions, so grid
 //    lines cross them smoothly (lecture 3.4: Dirichlet cuts give kinks). Cut points slide.
 //    `periodic_cut = false` holds them instead (an O-grid's cut from a sharp trailing edge).
+//  - Translated periodic pairs (a cascade passage's periodic lines): j = 0 points i in [first, last]
+//    are the j = nj - 1 points i + offset moved back by `translation`, point for point. The j = 0
+//    points strictly inside a range are unknowns whose stencil crosses to the partner line (the
+//    j = nj - 2 points i + offset - 1 .. + 1, moved back), the j = nj - 1 points are their copies
+//    moved by the translation, so grid lines run smoothly through the periodic boundary, which
+//    floats (its points move in both directions).
+//  - Wall control on j = nj - 1 too (`wall_range_top`, a cascade passage's second blade): the same
+//    corrections, acting from that side (Q's sign turned, decay counted from j = nj - 2).
 //  - Sliding boundaries: points of the chosen sides move along the initial side's polyline to the
 //    foot of the perpendicular from their interior neighbour, so grid lines meet those sides at
 //    90 degrees; their arc-length positions are part of the fixed-point state. Corners stay.
@@ -84,6 +92,16 @@ struct EllipticOptions {
   int max_iterations = 200;      // outer (Picard) iterations
   LinearSolver linear_solver = LinearSolver::Multigrid;
   ProgressCallback progress;
+  // Added last so that brace-initialized callers keep their meaning.
+  struct TranslatedPair {
+    std::size_t first = 0, last = 0;  // inclusive i range on j = 0
+    long offset = 0;                  // its partner of point i is point i + offset on j = nj - 1
+  };
+  std::vector<TranslatedPair> translated_pairs;
+  std::array<double, 2> translation{0, 0};  // from a j = 0 point to its partner on j = nj - 1
+  // The wall part of j = nj - 1 under wall control, inclusive, its end points corners (left out);
+  // {0, 0}: none.
+  std::array<std::size_t, 2> wall_range_top{0, 0};
 };
 
 struct EllipticResult {
@@ -101,7 +119,8 @@ struct EllipticResult {
 
 // InputError for a non-planar grid, fewer than 3 x 3 points, bad options (a sliding side that is a
 // cut, or j = 0 under wall control), a wake cut whose halves do not coincide, a periodic grid
-// whose first and last i-lines differ, or a folded initial grid; MeshingError if the iteration
+// whose first and last i-lines differ, translated pairs that are not one translation apart (or
+// overlap, or leave the grid), or a folded initial grid; MeshingError if the iteration
 // cannot avoid folding a cell.
 EllipticResult elliptic_2d(const Grid2& initial, const EllipticOptions& options = {});
 
