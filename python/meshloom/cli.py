@@ -127,10 +127,7 @@ def cmd_airfoil(args) -> int:
     report = result.report()
     for note in report["notes"]:
         print(f"note: {note}")
-    if report["converged"] is False:  # a grid the solver did not finish is not written as if it were
-        raise MeshingError(f"the elliptic solve did not converge: relative residual {report['elliptic_residual']:.2e} "
-                           f"after {report['elliptic_iterations']} iterations (tolerance {tolerance:g}); nothing "
-                           "written: give more --max-iterations or a looser --tolerance")
+    _refuse_unconverged(report, tolerance)
     out = Path(args.output)
     _write_structured(result.multiblock(), out, args.format)
     blocks = result.multiblock().blocks
@@ -152,6 +149,14 @@ def cmd_airfoil(args) -> int:
         plot_grids(blocks, zoom_path, zoom=(-0.05, 1.1, -0.3, 0.3), title=f"{foil.name}: near the wall")
         print(f"wrote {args.plot} and {zoom_path}")
     return 0
+
+
+def _refuse_unconverged(report: dict, tolerance: float) -> None:
+    """A grid the elliptic solver did not finish is not written as if it were."""
+    if report["converged"] is False:
+        raise MeshingError(f"the elliptic solve did not converge: relative residual {report['elliptic_residual']:.2e} "
+                           f"after {report['elliptic_iterations']} iterations (tolerance {tolerance:g}); nothing "
+                           "written: give more --max-iterations or a looser --tolerance")
 
 
 def _write_structured(grid, path: Path, fmt: str) -> None:
@@ -191,17 +196,24 @@ def cmd_cascade(args) -> int:
     if bool(args.naca) == bool(args.airfoil):
         raise InputError("give exactly one of --naca CODE or --airfoil FILE.dat")
     foil = af.naca(args.naca, n=1001, sharp_te=not args.blunt_te) if args.naca else af.read_airfoil(args.airfoil)
+    for flag, value in (("--tolerance", args.tolerance), ("--max-iterations", args.max_iterations)):
+        if value is not None and args.method != "elliptic":
+            raise InputError(f"{flag} applies to --method elliptic")
+    tolerance = 1e-8 if args.tolerance is None else args.tolerance
+    iterations = 300 if args.max_iterations is None else args.max_iterations
     result = cascade_grid(foil, args.pitch, chord=args.chord, stagger=args.stagger, inlet_angle=args.inlet_angle,
                           outlet_angle=args.outlet_angle, ni=args.ni, nj=args.nj, blade_points=args.blade_points,
                           first_cell=args.first_cell, upstream=args.upstream, downstream=args.downstream,
                           orthogonal=not args.linear, topology=args.topology, o_thickness=args.o_thickness,
-                          periodic_shift=_periodic_shift_arg(args.periodic_shift), progress=True)
+                          periodic_shift=_periodic_shift_arg(args.periodic_shift), method=args.method,
+                          tolerance=tolerance, max_iterations=iterations, progress=True)
     report = result.report()
     for note in report["notes"]:
         print(f"note: {note}")
+    _refuse_unconverged(report, tolerance)
     out = Path(args.output)
     _write_structured(result.multiblock, out, args.format)
-    print(f"wrote {out}: {len(result.multiblock.blocks)} block(s) ({result.topology}-grid, "
+    print(f"wrote {out}: {len(result.multiblock.blocks)} block(s) ({result.topology}-grid, {result.method}, "
           f"stagger {result.stagger:.4g} deg, pitch {args.pitch:g} chords, {report['seconds'] * 1e3:.0f} ms)")
     keys = ("folded_cells", "max_skew_deg", "max_normal_growth", "max_tangential_growth",
             "wall_orthogonality_max_deviation_deg", "wall_orthogonality_max_deviation_deg_orthogonal_part",
@@ -512,6 +524,15 @@ def build_parser() -> argparse.ArgumentParser:
                         "that folds at the outlet plane at 0.1 is built 0.05 (then 0.025) thick, with a note]")
     p.add_argument("--linear", action="store_true",
                    help="linear TFI only (no Hermite blending: walls not orthogonal, first cell approximate)")
+    p.add_argument("--method", default="algebraic", choices=["algebraic", "elliptic"],
+                   help="algebraic: transfinite interpolation (Hermite at the walls away from the blade edges); "
+                        "elliptic (H topology): the passage then solved by the elliptic equations with wall control "
+                        "on both blades, lines orthogonal to them with --first-cell everywhere but at the edges, "
+                        "periodic lines held [algebraic]")
+    p.add_argument("--tolerance", type=float,
+                   help="elliptic method: relative residual to converge to; an unconverged grid is not written "
+                        "[1e-8]")
+    p.add_argument("--max-iterations", type=int, help="elliptic method: most iterations of the solve [300]")
     p.add_argument("--periodic-shift", default="auto", metavar="auto|none|M|M1,M2",
                    help="index offset of the periodic point pairs: point i of the lower periodic line is matched "
                         "with point i + M of the upper one (still one pitch up), so that the lines across the "

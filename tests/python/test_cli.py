@@ -220,6 +220,18 @@ def test_cascade_command_writes_cgns_report_and_picture(tmp_path, capsys):
     assert png.read_bytes()[:8] == PNG
 
 
+def test_cascade_command_elliptic_writes_an_orthogonal_passage(tmp_path, capsys):
+    out = tmp_path / "row.cgns"
+    assert main(["cascade", "--naca", "6412", "--pitch", "0.8", "--inlet-angle", "45", "--outlet-angle", "15",
+                 "--ni", "121", "--nj", "33", "--first-cell", "2e-3", "--method", "elliptic", "-o", str(out),
+                 "--format", "cgns"]) == 0
+    report = json.loads((tmp_path / "row-report.json").read_text())
+    assert report["method"] == "elliptic" and report["converged"] and report["folded_cells"] == 0
+    assert report["wall_orthogonality_max_deviation_deg"] < 0.05
+    assert "elliptic" in capsys.readouterr().out
+    assert io.read_cgns(out).blocks[0].points.shape == (121, 33, 2)
+
+
 def test_cascade_command_plot3d_and_help(tmp_path, capsys):
     out = tmp_path / "row.x"
     assert main(["cascade", "--naca", "0012", "--pitch", "1", "--stagger", "20", "--ni", "101", "--nj", "25",
@@ -239,6 +251,11 @@ def test_cascade_command_plot3d_and_help(tmp_path, capsys):
     (["--naca", "0012", "--pitch", "1", "--stagger", "95"], "between -90 and 90"),
     (["--pitch", "1", "--stagger", "0"], "exactly one of"),
     (["--naca", "0012", "--pitch", "0.9", "--stagger", "0", "--first-cell", "2"], "does not fit the passage"),
+    (["--naca", "0012", "--pitch", "1", "--stagger", "0", "--tolerance", "1e-6"], "--tolerance applies to --method elliptic"),
+    (["--naca", "0012", "--pitch", "1", "--stagger", "0", "--method", "elliptic", "--topology", "O"],
+     "for H-type passages, not O"),
+    (["--naca", "0012", "--pitch", "1", "--stagger", "0", "--ni", "61", "--nj", "21", "--method", "elliptic",
+      "--max-iterations", "2"], "did not converge"),
 ])
 def test_cascade_command_errors(tmp_path, capsys, args, message):
     assert main(["cascade", *args, "-o", str(tmp_path / "g.x")]) == 2

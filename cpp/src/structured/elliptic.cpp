@@ -245,6 +245,8 @@ EllipticResult elliptic_2d(const Grid2& initial, const EllipticOptions& o) {
   require(std::isfinite(o.wall_decay) && o.wall_decay >= 0, "wall_decay must be >= 0");
   require(std::isfinite(o.first_cell) && o.first_cell >= 0, "first_cell must be >= 0 (0 keeps the initial heights)");
   require(!(o.periodic_i && o.wake_points > 0), "a grid has either a periodic branch cut or a wake cut, not both");
+  require(o.translated_pairs.empty() || (o.wake_points == 0 && !o.periodic_i),
+          "translated_pairs are for a grid without a wake or branch cut");
   Solver S;
   S.ni = initial.ni;
   S.nj = initial.nj;
@@ -273,7 +275,6 @@ EllipticResult elliptic_2d(const Grid2& initial, const EllipticOptions& o) {
             "wake cut: point " + std::to_string(i) + " of j = 0 does not coincide with point " +
                 std::to_string(ni - 1 - i));
   if (translated) {
-    require(o.wake_points == 0 && !o.periodic_i, "translated_pairs are for a grid without a wake or branch cut");
     require(std::isfinite(o.translation[0]) && std::isfinite(o.translation[1]), "translation must be finite");
     S.tx = o.translation[0];
     S.ty = o.translation[1];

@@ -54,6 +54,7 @@ one pitch down, its lower side (the downstream periodic pair).
 """
 from __future__ import annotations
 
+import dataclasses
 import math
 import os
 import time
@@ -66,6 +67,7 @@ from .._core import InputError, MeshingError
 from .airfoil import Airfoil, naca, read_airfoil, redistribute
 from .airfoil_grids import clustered_base
 from .cascade_blunt import base_block, base_figures, base_point_count, blunt_o_loop
+from .cascade_elliptic import check_method, smooth_passage
 from .cascade_shift import best_shift, resolve_shift, shifted_pairs
 from .folds import check_unfolded, fold_count, folded_cells, folded_mask
 from .grid import StructuredGrid
@@ -102,6 +104,8 @@ class CascadeGrid:
     shift: tuple[int, int] = (0, 0)  # index offsets of the upstream and downstream periodic pairs
     extensions: tuple = ()  # (block, (first, last cell row i)) of the inflow and the outflow extension
     orthogonal_ranges: tuple = ()  # each wall's i-range with Hermite blending (as ``walls``; shifted they differ)
+    method: str = "algebraic"       # or "elliptic": the passage block smoothed (cascade_elliptic.py)
+    elliptic: dict | None = None    # the elliptic solve's iterations, residual, converged, smoothing_passes
 
     @property
     def grid(self) -> StructuredGrid:
@@ -148,7 +152,8 @@ class CascadeGrid:
         growth = np.maximum(spacing[:, 1:] / spacing[:, :-1], spacing[:, :-1] / spacing[:, 1:]) - 1
         periodic = [c for c in self.multiblock.connections if c.translation is not None]
         return {
-            "topology": self.topology, "points": [list(b.index_shape) for b in self.multiblock.blocks],
+            "topology": self.topology, "method": self.method,
+            "points": [list(b.index_shape) for b in self.multiblock.blocks],
             "seconds": self.seconds, "chord": self.chord, "pitch_chords": self.pitch / self.chord,
             "stagger_deg": self.stagger, "inlet_angle_deg": self.inlet_angle, "outlet_angle_deg": self.outlet_angle,
             # Any non-positive corner Jacobian: a dart-shaped cell is as unusable as a folded one.
@@ -167,6 +172,9 @@ class CascadeGrid:
             "periodic_max_mismatch": max((self.multiblock.mismatch(c) for c in periodic), default=0.0),
             **base_figures(self.multiblock, self.chord),  # C and H types behind a blunt TE
             "periodic_shift": list(self.shift),
+            "converged": self.elliptic["converged"] if self.elliptic else None,
+            "elliptic_residual": self.elliptic["residual"] if self.elliptic else None,
+            "elliptic_iterations": self.elliptic["iterations"] if self.elliptic else None,
             **{f"max_skew_deg_{name}": float(np.nanmax(qualities[b].fields["max_angle_deviation_deg"][i0:i1 + 1]))
                for name, (b, (i0, i1)) in zip(("inflow", "outflow"), self.extensions)},
             "notes": list(self.notes),
@@ -283,6 +291,7 @@ def cascade_grid(blade, pitch: float, *, chord: float = 1.0, stagger: float | No
                  downstream: float = 1.5, blade_points: int | None = None, le_spacing: float | None = None,
                  te_spacing: float | None = None, orthogonal: bool = True, nose: float = 0.1,
                  o_thickness: float | None = None, o_layers: int | None = None, periodic_shift="auto",
+                 method: str = "algebraic", tolerance: float = 1e-8, max_iterations: int = 300,
                  progress=None) -> CascadeGrid:
     """A grid of ni x nj points through one passage of a linear cascade of ``blade`` sections.
 
@@ -335,11 +344,35 @@ def cascade_grid(blade, pitch: float, *, chord: float = 1.0, stagger: float | No
         extension's points - 2, InputError naming the limit); an explicit shift whose worst passage
         cell is worse than the axial grid's (or beyond 80 deg) gets a note. Every block of the
         result, "auto" or not, has positive Jacobians at every cell corner.
+    method: "algebraic" (default) or "elliptic" (H topology only, InputError otherwise): the passage
+        block solved by the elliptic equations from the algebraic grid, its kinks smoothed, with
+        wall control on both blades: lines orthogonal to the walls with ``first_cell`` everywhere
+        but at the blade edges (corners); periodic lines held; a blunt TE's base block stays
+        algebraic (see cascade_elliptic.py). ``tolerance`` (relative residual) and
+        ``max_iterations`` apply to it; report()["converged"] says whether it converged (None for
+        algebraic).
     Raises InputError for impossible input (naming it) and MeshingError if the grid would fold.
     """
     topology = str(topology).upper()
     if topology not in TOPOLOGIES:
         raise InputError(f"cascade topology must be one of {', '.join(TOPOLOGIES)}, got '{topology}'")
+    check_method(method, topology)
+    tolerance = positive_number(tolerance, "tolerance")
+    max_iterations = integer_at_least(max_iterations, "max_iterations", 1)
+    grid = _algebraic_cascade(blade, pitch, chord, stagger, inlet_angle, outlet_angle, topology, ni, nj, first_cell,
+                              upstream, downstream, blade_points, le_spacing, te_spacing, orthogonal, nose,
+                              o_thickness, o_layers, periodic_shift, progress)
+    if method == "algebraic":
+        return grid
+    start = time.perf_counter()
+    smoothed = smooth_passage(grid, tolerance, max_iterations, progress)
+    return dataclasses.replace(smoothed, seconds=grid.seconds + time.perf_counter() - start)
+
+
+def _algebraic_cascade(blade, pitch, chord, stagger, inlet_angle, outlet_angle, topology, ni, nj, first_cell,
+                       upstream, downstream, blade_points, le_spacing, te_spacing, orthogonal, nose, o_thickness,
+                       o_layers, periodic_shift, progress) -> CascadeGrid:
+    """cascade_grid's algebraic grid (the arguments as there, topology checked)."""
     chord = positive_number(chord, "chord")
     pitch = positive_number(pitch, "pitch")
     first_cell = positive_number(first_cell, "first_cell")

@@ -241,3 +241,57 @@ def test_a_first_cell_larger_than_the_passage_fits_is_refused_with_what_fits():
     assert 0.8 < rep["first_cell_min"] / fits and rep["first_cell_max"] / fits < 1.05
     # The O and C blocks around the blade take such a first cell (within their own block's limits).
     assert cascade_grid("0012", 0.9, stagger=0, first_cell=0.01, topology="O").report()["folded_cells"] == 0
+
+
+@pytest.fixture(scope="module")
+def compressor_elliptic():
+    return cascade_grid("6412", 0.8, inlet_angle=45, outlet_angle=15, ni=161, nj=49, first_cell=1e-3,
+                        method="elliptic")
+
+
+def test_elliptic_passage_is_orthogonal_at_both_blades_with_the_first_cell(compressor, compressor_elliptic):
+    before, after = compressor.report(), compressor_elliptic.report()
+    assert before["wall_orthogonality_max_deviation_deg"] > 20  # the algebraic noses and tails
+    assert after["method"] == "elliptic" and after["converged"] and after["elliptic_residual"] < 1e-8
+    assert after["folded_cells"] == 0
+    assert after["wall_orthogonality_max_deviation_deg"] < 0.05
+    assert abs(after["first_cell_min"] / 1e-3 - 1) < 1e-3 and abs(after["first_cell_max"] / 1e-3 - 1) < 1e-3
+    assert after["max_normal_growth"] < 0.5 and after["max_skew_deg"] < before["max_skew_deg"] + 5
+    assert compressor_elliptic.elliptic["smoothing_passes"] == [5, 0]
+
+
+def test_elliptic_passage_keeps_its_boundaries_and_periodic_pairs(compressor, compressor_elliptic):
+    a, b = compressor.grid.points, compressor_elliptic.grid.points
+    for edge in (np.s_[0], np.s_[-1], np.s_[:, 0], np.s_[:, -1]):
+        np.testing.assert_array_equal(b[edge], a[edge])
+    assert not np.allclose(b[1:-1, 1:-1], a[1:-1, 1:-1], atol=1e-4)
+    assert compressor_elliptic.report()["periodic_max_mismatch"] <= 1e-15
+    assert compressor_elliptic.shift == compressor.shift
+
+
+def test_elliptic_blunt_passage_smooths_the_passage_and_keeps_the_base_block():
+    blunt = naca("6412", n=1001, sharp_te=False)
+    algebraic = cascade_grid(blunt, 1.0, stagger=30, ni=121, nj=41)
+    smoothed = cascade_grid(blunt, 1.0, stagger=30, ni=121, nj=41, method="elliptic")
+    r = smoothed.report()
+    assert r["converged"] and r["folded_cells"] == 0 and r["wall_orthogonality_max_deviation_deg"] < 0.05
+    np.testing.assert_array_equal(smoothed.multiblock.blocks[1].points, algebraic.multiblock.blocks[1].points)
+    smoothed.multiblock.check(1e-12)
+
+
+@pytest.mark.parametrize("kwargs, message", [
+    (dict(method="spline"), "method must be one of algebraic, elliptic"),
+    (dict(method="elliptic", topology="O"), "for H-type passages, not O"),
+    (dict(method="elliptic", topology="C"), "for H-type passages, not C"),
+    (dict(method="elliptic", tolerance=0), "tolerance must be positive"),
+    (dict(method="elliptic", max_iterations=0), "max_iterations"),
+])
+def test_elliptic_method_bad_input(kwargs, message):
+    with pytest.raises(meshloom.InputError, match=message):
+        cascade_grid("0012", 1.0, stagger=20, ni=61, nj=21, **kwargs)
+
+
+def test_an_unfinished_elliptic_passage_says_so():
+    r = cascade_grid("0012", 1.0, stagger=20, ni=61, nj=21, method="elliptic", max_iterations=3).report()
+    assert r["converged"] is False and r["elliptic_iterations"] == 3
+    assert any("did not converge" in note for note in r["notes"])
