@@ -97,6 +97,7 @@ io::CgnsGrid to_grid(int cell_dim, int phys_dim, const py::list& zones, const py
     b.range = to_range(d, "begin", "end", cell_dim, what);
     b.type = as<std::string>(item(d, "type", what), what + " type");
     b.family = as<std::string>(item(d, "family", what), what + " family");
+    if (d.contains("label")) b.label = as<std::string>(d["label"], what + " label");
     g.boundaries.push_back(std::move(b));
   }
   return g;
@@ -139,6 +140,7 @@ py::dict to_dict(io::CgnsGrid&& g) {
     d["end"] = indices(b.range.end, cd);
     d["type"] = b.type;
     d["family"] = b.family;
+    d["label"] = b.label;
     boundaries.append(d);
   }
   py::dict out;
@@ -163,7 +165,9 @@ void bind_cgns(py::module_& m) {
      "Write a CGNS file (points are copied). zones: list of (name, float64 array (ni, nj[, nk], phys_dim));\n"
      "connections: dicts name, zone, donor, begin, end, donor_begin, donor_end (0-based inclusive point\n"
      "indices, cell_dim each), transform (cell_dim signed axes), translation (None or phys_dim floats);\n"
-     "boundaries: dicts name, zone, begin, end, type (CGNS BCType name), family.");
+     "boundaries: dicts name, zone, begin, end, type (CGNS BCType name), family, and optionally label (the\n"
+     "patch's own name, any length; '' or absent: none). Connections are read back in this order, from the\n"
+     "zone they were given for.");
 
   m.def("read_cgns", [](const std::string& path) {
     io::CgnsGrid grid;

@@ -96,6 +96,45 @@ TEST(Cgns, TwoBlocksRoundTrip) {
   std::remove(path.c_str());
 }
 
+TEST(Cgns, LabelsConnectionSidesAndOrderRoundTrip) {
+  // Labels of any length come back from their descriptors; a boundary without one has none.
+  CgnsGrid g = two_blocks();
+  const std::string long_label(60, 'x');
+  g.boundaries[0].label = long_label;
+  g.boundaries[2].label = "outer boundary, 15 chords out";
+  // The interface given from the second zone (imin) to the first (imax; j reversed), before a
+  // periodic pair of the first zone: the file lists the interface in zone "upstream" first.
+  g.connections[0] = {"interface", 1, 0, face({0, 0}, {0, 3}), face({4, 3}, {4, 0}), {1, -2, 3}, {}};
+  g.connections.push_back({"pair", 0, 0, face({0, 0}, {4, 0}), face({0, 3}, {4, 3}), {1, 2, 3},
+                           std::array<double, 3>{0.1, 1.0, 0.0}});  // the shear moves jmax by 0.1
+  validate(g);
+  const std::string path = temp_path("labels.cgns");
+  write_cgns(path, g);
+  const CgnsGrid r = read_cgns(path);
+  ASSERT_EQ(r.boundaries.size(), 3u);
+  EXPECT_EQ(r.boundaries[0].label, long_label);
+  EXPECT_EQ(r.boundaries[0].name, "airfoil");
+  EXPECT_EQ(r.boundaries[1].label, "");
+  EXPECT_EQ(r.boundaries[2].label, "outer boundary, 15 chords out");
+  ASSERT_EQ(r.connections.size(), 2u);
+  for (std::size_t n = 0; n < 2; ++n) {
+    const CgnsConnection& c = r.connections[n];
+    const CgnsConnection& w = g.connections[n];
+    EXPECT_EQ(c.name, w.name);
+    EXPECT_EQ(c.zone, w.zone);
+    EXPECT_EQ(c.donor, w.donor);
+    EXPECT_EQ(c.range.begin, w.range.begin);
+    EXPECT_EQ(c.range.end, w.range.end);
+    EXPECT_EQ(c.donor_range.begin, w.donor_range.begin);
+    EXPECT_EQ(c.donor_range.end, w.donor_range.end);
+    EXPECT_EQ(c.transform, w.transform);
+    EXPECT_EQ(bool(c.translation), bool(w.translation));
+  }
+  std::remove(path.c_str());
+  g.boundaries[1].label = std::string("in\0let", 6);
+  EXPECT_THROW(validate(g), InputError);
+}
+
 TEST(Cgns, ZoneConnectedToItselfAndPeriodicTranslation) {
   // A strip whose jmin points 0..2 meet jmin points 6..4 (a C-grid wake cut), plus a periodic
   // pair imin -> imax one unit along x.

@@ -35,6 +35,7 @@ void check(int status, const std::string& what) {
 const char* const kCoordinateNames[3] = {"CoordinateX", "CoordinateY", "CoordinateZ"};
 constexpr std::size_t kMaxName = 32;  // CGNS node names
 const char* const kBaseName = "Base";
+const char* const kLabelDescriptor = "PatchLabel";  // a BC_t's Descriptor_t holding the patch's label
 
 // An open CGNS file that is closed however the scope is left.
 class OpenFile {
@@ -256,6 +257,7 @@ void validate_grid(const CgnsGrid& grid, bool check_points) {
               what + ": point range " + range_text(b.range, grid.cell_dim) + " must run forwards (begin <= end)");
     check_face_range(b.range, grid.zones[b.zone], grid.cell_dim, what);
     bc_type(b.type);
+    require(b.label.find('\0') == std::string::npos, what + ": its label holds a NUL character");
     if (b.family.empty()) continue;
     check_name(b.family, "boundary family");
     auto [it, inserted] = family_types.emplace(b.family, b.type);
@@ -303,7 +305,10 @@ CgnsRange from_file(const cgsize_t* pnts, int cell_dim) {
   return r;
 }
 
-void write_record(int fn, int base, const CgnsGrid& grid, const CgnsConnection& c, const std::string& name) {
+// One GridConnectivity1to1_t; `ordinal` > 0 marks the record written as the caller gave it (the
+// connection's position + 1), 0 the reverse record.
+void write_record(int fn, int base, const CgnsGrid& grid, const CgnsConnection& c, const std::string& name,
+                  int ordinal) {
   const int cd = grid.cell_dim;
   const auto range = to_file(c.range, cd), donor = to_file(c.donor_range, cd);
   int index = 0;
@@ -311,6 +316,12 @@ void write_record(int fn, int base, const CgnsGrid& grid, const CgnsConnection& 
   check(cg_1to1_write(fn, base, int(c.zone) + 1, name.c_str(), grid.zones[c.donor].name.c_str(), range.data(),
                       donor.data(), c.transform.data(), &index),
         what);
+  if (ordinal > 0) {
+    check(cg_goto(fn, base, "Zone_t", int(c.zone) + 1, "ZoneGridConnectivity_t", 1, "GridConnectivity1to1_t", index,
+                  "end"),
+          what);
+    check(cg_ordinal_write(ordinal), what);
+  }
   if (c.translation) {
     // The CGNS API stores the periodic transform in single precision.
     const float center[3] = {0, 0, 0}, angle[3] = {0, 0, 0};
@@ -386,9 +397,10 @@ void write_file(int fn, const CgnsGrid& grid) {
     check(cg_boco_write(fn, base, int(b.zone) + 1, b.name.c_str(), bc_type(b.type), CGNS_ENUMV(PointRange), 2,
                         pnts.data(), &index),
           what);
-    if (b.family.empty()) continue;
+    if (b.family.empty() && b.label.empty()) continue;
     check(cg_goto(fn, base, "Zone_t", int(b.zone) + 1, "ZoneBC_t", 1, "BC_t", index, "end"), what);
-    check(cg_famname_write(b.family.c_str()), what);
+    if (!b.family.empty()) check(cg_famname_write(b.family.c_str()), what);
+    if (!b.label.empty()) check(cg_descriptor_write(kLabelDescriptor, b.label.c_str()), what);
   }
   // Both sides of every interface; names are unique per zone, so a zone connected to itself gets
   // its second record under "<name>_rev".
@@ -404,8 +416,8 @@ void write_file(int fn, const CgnsGrid& grid) {
   for (std::size_t n = 0; n < grid.connections.size(); ++n) {
     const CgnsConnection& c = grid.connections[n];
     const std::string name = c.name.empty() ? "conn" + std::to_string(n + 1) : c.name;
-    write_record(fn, base, grid, c, unique_name(c.zone, name));
-    write_record(fn, base, grid, reversed(c, cd), unique_name(c.donor, name));
+    write_record(fn, base, grid, c, unique_name(c.zone, name), int(n) + 1);
+    write_record(fn, base, grid, reversed(c, cd), unique_name(c.donor, name), 0);
   }
 }
 
@@ -509,8 +521,11 @@ std::size_t zone_index(const CgnsGrid& grid, const std::string& name, const std:
   throw InputError(what + " names donor zone '" + name + "', which is not in the file");
 }
 
+// Every interface once. Where the file marks one record of a pair with an Ordinal (as write_cgns
+// does), that record is the one kept, and the connections come in the order of their ordinals.
 void read_connections(int fn, int base, CgnsGrid& grid, const std::vector<int>& file_zone, const std::string& path) {
   const int cd = grid.cell_dim;
+  std::vector<int> ordinals;  // per kept connection; 0 where the record has none
   for (std::size_t z = 0; z < grid.zones.size(); ++z) {
     int count = 0;
     check(cg_n1to1(fn, base, file_zone[z], &count), path);
@@ -542,13 +557,32 @@ void read_connections(int fn, int base, CgnsGrid& grid, const std::vector<int>& 
       } else if (periodic != CG_NODE_NOT_FOUND) {
         check(periodic, path);
       }
-      const bool seen = std::any_of(grid.connections.begin(), grid.connections.end(), [&](const CgnsConnection& k) {
+      int ordinal = 0;
+      check(cg_goto(fn, base, "Zone_t", file_zone[z], "ZoneGridConnectivity_t", 1, "GridConnectivity1to1_t", i, "end"),
+            path);
+      const int found = cg_ordinal_read(&ordinal);
+      if (found == CG_NODE_NOT_FOUND) ordinal = 0;
+      else check(found, path);
+      const auto seen = std::find_if(grid.connections.begin(), grid.connections.end(), [&](const CgnsConnection& k) {
         return k.zone == c.donor && k.donor == c.zone && same(ascending(k.donor_range), c.range, cd) &&
                same(ascending(c.donor_range), k.range, cd);
       });
-      if (!seen) grid.connections.push_back(c);
+      if (seen == grid.connections.end()) {
+        grid.connections.push_back(c);
+        ordinals.push_back(ordinal);
+      } else if (ordinal > 0 && ordinals[std::size_t(seen - grid.connections.begin())] == 0) {
+        *seen = c;  // the side the connection was written from
+        ordinals[std::size_t(seen - grid.connections.begin())] = ordinal;
+      }
     }
   }
+  if (std::find(ordinals.begin(), ordinals.end(), 0) != ordinals.end()) return;
+  std::vector<std::size_t> order(grid.connections.size());
+  for (std::size_t n = 0; n < order.size(); ++n) order[n] = n;
+  std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return ordinals[a] < ordinals[b]; });
+  std::vector<CgnsConnection> sorted;
+  for (std::size_t n : order) sorted.push_back(std::move(grid.connections[n]));
+  grid.connections = std::move(sorted);
 }
 
 void read_boundaries(int fn, int base, CgnsGrid& grid, const std::vector<int>& file_zone, const std::string& path) {
@@ -598,6 +632,15 @@ void read_boundaries(int fn, int base, CgnsGrid& grid, const std::vector<int>& f
       const int found = cg_famname_read(family);
       if (found == CG_OK) b.family = family;
       else if (found != CG_NODE_NOT_FOUND) check(found, path);
+      int ndescriptors = 0;
+      check(cg_ndescriptors(&ndescriptors), path);
+      for (int d = 1; d <= ndescriptors; ++d) {
+        char descriptor[kMaxName + 1] = {};
+        char* text = nullptr;
+        check(cg_descriptor_read(d, descriptor, &text), path);
+        if (std::strcmp(descriptor, kLabelDescriptor) == 0 && text) b.label = text;
+        cg_free(text);
+      }
       if (type == CGNS_ENUMV(FamilySpecified)) {
         auto it = families.find(b.family);
         require(it != families.end(), what + " takes its type from family '" + b.family + "', which has none");

@@ -20,12 +20,22 @@ One base of structured zones, one zone per block, named after the block (made un
   "outflow_lower" for a patch "outflow-lower"), or kind + "_" + the face where the name does not
   tell them apart (unnamed, or all of that kind in the zone named alike: an H-grid block's
   "farfield_jmax" and "farfield_imin"), with a count where that still repeats ("periodic_lower_2"
-  for a second patch "periodic_lower" in the zone): ``cgns_boundary_names`` gives them.
+  for a second patch "periodic_lower" in the zone), cut to CGNS's 32 characters for node names:
+  ``cgns_boundary_names`` gives them.
+- The patch's own label (``BoundaryPatch.label``: "blade", "inlet", "periodic_upper", any length)
+  is the text of a Descriptor_t "PatchLabel" under its BC_t: the BC name is cut and made unique
+  per zone and the family is the kind, so neither can give the label back.
 
 Every zone records its Ordinal so that blocks come back in order (the library lists zones by
-name). Reading gives a MultiBlockGrid back; each interface once, boundary patches named by their
-BC_t (files whose families are patch labels, as meshloom wrote them before the families were
-kinds, by their family). Boundary types other than the ones above are kept, unused, in the block's
+name), and so does the record of every connection written from the side it was given for (its
+position + 1; the donor side's record has none), so that connections come back in order, from
+that side, with their names (an unnamed one is "conn<position + 1>" in the file and comes back so).
+
+Reading gives a MultiBlockGrid back: each interface once; boundary patches with their kind and
+label (a label equal to the kind comes back as an unnamed patch, whose label is its kind). Files
+without PatchLabel descriptors (meshloom's before them, other writers') give the BC_t's name as the
+label, or the family where families are patch labels (as meshloom wrote them before the families
+were kinds). Boundary types other than the ones above are kept, unused, in the block's
 ``metadata["cgns_boundaries"]``.
 """
 from __future__ import annotations
@@ -81,13 +91,14 @@ def write_cgns(path, grid, boundaries=None) -> None:
     patches = []
     for p, name in zip(multi.boundaries, cgns_boundary_names(multi)):
         begin, end = _face_box(blocks[p.block], p.face, face_range(blocks[p.block], p.face, p.range, p.label))
-        patches.append(dict(name=name, zone=p.block, begin=begin, end=end, type=BC_TYPES[p.kind], family=p.kind))
+        patches.append(dict(name=name, zone=p.block, begin=begin, end=end, type=BC_TYPES[p.kind], family=p.kind,
+                            label=p.label))
     _core.io.write_cgns(_path(path), cell_dim, phys_dim, zones, connections, patches)
 
 
 def cgns_boundary_names(grid: MultiBlockGrid) -> list[str]:
     """The BC_t names write_cgns gives ``grid``'s boundary patches, in patch order (see the module
-    documentation); read_cgns gives them back as the patches' names."""
+    documentation). read_cgns gives the patches' labels back, from their PatchLabel descriptors."""
     rests: dict[tuple[int, str], list[str]] = {}
     for p in grid.boundaries:
         rest = p.name  # "outflow-lower" -> "lower": "outflow_lower", not "outflow_outflow-lower"
@@ -102,10 +113,10 @@ def cgns_boundary_names(grid: MultiBlockGrid) -> list[str]:
         if len(same) == 1:
             name = p.kind
         elif rest and len(set(same)) > 1:
-            # A label that fits CGNS's 32 characters keeps fitting with its kind in front (room for a
-            # "_N" below); a longer label is refused by the writer, as it always was.
+            # Cut to CGNS's 32 characters for node names (room for a "_N" below): the label itself
+            # is kept whole in the BC's PatchLabel descriptor.
             name = f"{p.kind}_{rest}"
-            if len(p.name) <= 32 < len(name):
+            if len(name) > 32:
                 name = name[:29]
         else:  # the name tells the zone's patches of this kind nothing apart: their faces do
             name = f"{p.kind}_{p.face}"
@@ -201,17 +212,19 @@ def read_cgns(path) -> MultiBlockGrid:
     for rec in data["boundaries"]:
         block = blocks[rec["zone"]]
         face, ranges = _face_of(block, rec["begin"], rec["end"], path)
-        # Our files name the families by kind and the BC by patch; older ones named both by patch label.
+        # Our files hold the label in a descriptor; older ones named the BC by patch (families by
+        # kind) or both the BC and the family by patch label.
         family = rec["family"]
-        label = rec["name"] if not family or family in BC_TYPES else family
+        label = rec["label"] or (rec["name"] if not family or family in BC_TYPES else family)
         kind = _KINDS.get(rec["type"])
         if kind is None and rec["type"] == "UserDefined" and "periodic" in (family or label).lower():
             kind = "periodic"
         if kind is None:
             block.metadata.setdefault("cgns_boundaries", []).append(
-                dict(name=rec["name"], type=rec["type"], family=rec["family"], face=face, range=ranges))
+                dict(name=rec["name"], type=rec["type"], family=rec["family"], label=rec["label"], face=face,
+                     range=ranges))
             continue
-        patches.append(BoundaryPatch(rec["zone"], face, kind, label, ranges))
+        patches.append(BoundaryPatch(rec["zone"], face, kind, "" if label == kind else label, ranges))
     return MultiBlockGrid(blocks, connections, patches)
 
 

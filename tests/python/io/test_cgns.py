@@ -22,10 +22,10 @@ def two_blocks():
 
 
 def same_patches(written: MultiBlockGrid, read):
-    """The patches come back where they were, of their kind, named by their BC_t."""
-    key = lambda p, label: (p.block, p.face, p.kind, label, p.range)  # noqa: E731
-    assert sorted(map(key, written.boundaries, cgns_boundary_names(written))) == \
-        sorted(key(p, p.label) for p in read)
+    """The patches come back where they were, of their kind and with their own labels (not the
+    BC_t names, which only the raw records hold), zone by zone in the written order."""
+    key = lambda p: (p.block, p.face, p.kind, p.label, p.range)  # noqa: E731
+    assert [key(p) for p in read] == sorted(map(key, written.boundaries), key=lambda k: k[0])
 
 
 def test_two_blocks_round_trip(tmp_path, cgnscheck):
@@ -143,8 +143,8 @@ def test_bad_inputs_raise_input_error(tmp_path):
         write_cgns(tmp_path / "x.cgns", grid, boundaries=[BoundaryPatch(0, "jmin", "wall", range=(3, 12))])
     with pytest.raises(meshloom.InputError, match="no face 'kmin'"):
         write_cgns(tmp_path / "x.cgns", grid, boundaries=[BoundaryPatch(0, "kmin", "wall")])
-    with pytest.raises(meshloom.InputError, match="longer than 32"):  # beside "body", the BC is "wall_www..."
-        write_cgns(tmp_path / "x.cgns", grid, boundaries=[BoundaryPatch(0, "jmin", "wall", "w" * 40)])
+    with pytest.raises(meshloom.InputError, match="longer than 32"):  # zone names are not cut
+        write_cgns(tmp_path / "x.cgns", MultiBlockGrid([StructuredGrid(grid.blocks[0].points, name="z" * 33)]))
     with pytest.raises(meshloom.InputError, match="cannot write CGNS file .*No such file or directory"):
         write_cgns(tmp_path / "missing" / "x.cgns", grid)
     moved = MultiBlockGrid([b for b in grid.blocks], grid.connections)
@@ -160,6 +160,16 @@ def test_bad_inputs_raise_input_error(tmp_path):
         read_cgns(tmp_path / "absent.cgns")
     with pytest.raises(meshloom.InputError, match="folder"):
         read_cgns(tmp_path)
+
+
+def test_a_label_beyond_32_characters_is_kept_whole(tmp_path, cgnscheck):
+    grid = two_blocks()  # beside "body", the BC is "wall_www...", cut to fit; the label is the descriptor's
+    path = tmp_path / "long.cgns"
+    write_cgns(path, grid, boundaries=[BoundaryPatch(0, "jmin", "wall", "w" * 40, range=(0, 4))])
+    records = [r for r in _core.io.read_cgns(str(path))["boundaries"] if r["label"] == "w" * 40]
+    assert [r["name"] for r in records] == ["wall_" + "w" * 24]
+    assert sorted(p.label for p in read_cgns(path).boundaries if p.range == (0, 4)) == ["farfield", "w" * 40]
+    cgnscheck(path)
 
 
 def test_families_are_the_kinds_and_bc_names_unique_per_zone(tmp_path, cgnscheck):

@@ -84,4 +84,8 @@ def test_long_patch_names_are_cut_to_fit_cgns(tmp_path):
     names = cgns_boundary_names(multi)
     assert all(len(n) <= 32 for n in names) and len(set(names)) == len(names)
     write_cgns(tmp_path / "long.cgns", multi)
-    assert {p.name for p in read_cgns(tmp_path / "long.cgns").boundaries} >= {names[walls[0]], names[-1]}
+    records = _core.io.read_cgns(str(tmp_path / "long.cgns"))["boundaries"]
+    assert {r["name"] for r in records} >= {names[walls[0]], names[-1]}
+    # The BC names are cut; the labels come back whole from the PatchLabel descriptors.
+    assert {p.label for p in read_cgns(tmp_path / "long.cgns").boundaries} >= \
+        {"lower_blade_surface_section_a", "upper_blade_surface_section_b"}
