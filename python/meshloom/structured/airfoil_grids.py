@@ -107,13 +107,10 @@ class AirfoilGrid:
         qualities = [grid_quality(b) for b in multi.blocks]
         angles, heights, base, where = [], [], [], []
         for (_, face, (i0, _)), (n, wall, first) in zip(self.walls or [(0, "jmin", self.wall)], self.wall_lines()):
-            tangent = np.gradient(wall, axis=0)
-            off = first - wall
-            cross = tangent[:, 0] * off[:, 1] - tangent[:, 1] * off[:, 0]
-            angle = np.degrees(np.arctan2(np.abs(np.einsum("ij,ij->i", tangent, off)), np.abs(cross)))
+            angle, h = wall_offsets(wall, first)
             angles.append(angle[1:-1])  # the edges are corners
             # A blunt C-grid's base (an i-face of the base block) has the wake's first spacing.
-            (heights if face[0] == "j" else base).append((np.abs(cross) / np.linalg.norm(tangent, axis=1))[1:-1])
+            (heights if face[0] == "j" else base).append(h[1:-1])
             if face[0] == "j":
                 where += [(n, i0 + k, wall[k]) for k in range(1, len(wall) - 1)]
         angle, height = np.concatenate(angles), np.concatenate(heights)
@@ -193,6 +190,18 @@ class AirfoilGrid:
             cells = {i0 - 1, i0, i1 - 1, i1}
             out.setdefault(n, []).extend(sorted(c for c in cells if 0 <= c < size))
         return out
+
+
+def wall_offsets(wall: np.ndarray, first: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Per point of a wall line ``wall`` and the grid line next to it ``first`` (both float64 (n, 2),
+    point for point): the deviation from 90 degrees of the grid line leaving the wall, in degrees,
+    and the first cell's height, the distance of the point on ``first`` from the wall's tangent
+    (central differences along ``wall``, one-sided at its ends) through the wall point."""
+    tangent = np.gradient(wall, axis=0)
+    off = first - wall
+    cross = tangent[:, 0] * off[:, 1] - tangent[:, 1] * off[:, 0]
+    angle = np.degrees(np.arctan2(np.abs(np.einsum("ij,ij->i", tangent, off)), np.abs(cross)))
+    return angle, np.abs(cross) / np.linalg.norm(tangent, axis=1)
 
 
 def _patch_points(multi: MultiBlockGrid, patch: BoundaryPatch) -> np.ndarray:

@@ -13,7 +13,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from .airfoil_grids import base_interface_size_ratio, base_points_for, clustered_base
+from .airfoil_grids import base_interface_size_ratio, base_points_for, clustered_base, wall_offsets
 from .tfi import tfi
 
 __all__ = ["base_point_count", "blunt_o_loop", "base_block", "base_figures"]
@@ -55,14 +55,13 @@ def base_block(base: np.ndarray, lower: np.ndarray, upper: np.ndarray) -> np.nda
 
 def base_figures(multi, chord: float) -> dict:
     """A base block's figures for a report: ``base_first_cell`` (chords), the smallest distance of
-    its second i-line from the base (the corners left out), and ``base_interface_size_ratio``
+    its second i-line from the base (the corners left out), measured as AirfoilGrid.report measures
+    a blunt airfoil's base (airfoil_grids.wall_offsets), and ``base_interface_size_ratio``
     (airfoil_grids.base_interface_size_ratio); both None without a block named "base"."""
     n = next((k for k, b in enumerate(multi.blocks) if b.name == "base"), None)
     if n is None:
         return {"base_first_cell": None, "base_interface_size_ratio": None}
     p = multi.blocks[n].points
-    t = p[0, -1] - p[0, 0]
-    off = (p[1] - p[0])[1:-1]
-    height = np.abs(off[:, 0] * t[1] - off[:, 1] * t[0]) / np.linalg.norm(t)
+    height = wall_offsets(p[0], p[1])[1][1:-1]
     return {"base_first_cell": float(height.min() / chord),
             "base_interface_size_ratio": base_interface_size_ratio(multi, n)}

@@ -307,3 +307,27 @@ def test_cli_accepts_blunt_sections(tmp_path, dat_file, topology, capsys):
         assert len(names) == (2 if topology == "O" else 3 if topology == "C" else 2)
         assert any("blunt trailing edge" in n for n in report["notes"])
         grid.check(1e-9)
+
+
+def test_wall_offsets_measure_the_first_cell_off_a_wall():
+    from meshloom.structured.airfoil_grids import wall_offsets
+
+    # A straight wall at 30 degrees, the next line one height off it and leaning 10 degrees.
+    t = np.array([np.cos(np.radians(30)), np.sin(np.radians(30))])
+    n, lean = np.array([-t[1], t[0]]), np.tan(np.radians(10))
+    wall = np.outer(np.linspace(0, 1, 7) ** 1.5, t)
+    angle, height = wall_offsets(wall, wall + 2e-3 * (n + lean * t))
+    np.testing.assert_allclose(height, 2e-3, rtol=1e-12)
+    np.testing.assert_allclose(angle, 10.0, rtol=1e-12)
+
+
+def test_a_base_is_measured_alike_behind_an_airfoil_and_a_cascade_blade():
+    # base_figures (cascade reports) and AirfoilGrid.report measure the base's first cell one way.
+    from meshloom.structured.airfoil_grids import airfoil_grid
+    from meshloom.structured.cascade_blunt import base_figures
+
+    result = airfoil_grid(naca("2412", sharp_te=False), "C", ni=176, nj=50, first_cell=1e-4)
+    figures = base_figures(result.multiblock(), result.airfoil.chord)
+    report = result.report()
+    assert figures["base_first_cell"] == pytest.approx(report["base_first_cell"], rel=1e-12)
+    assert figures["base_interface_size_ratio"] == report["base_interface_size_ratio"]
