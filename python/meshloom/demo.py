@@ -103,19 +103,23 @@ def _cfd_cases(folder: Path) -> list[tuple]:
     rows.append(("cascade-6412-stagger30", sum(b.num_points for b in staggered.multiblock.blocks),
                  staggered.report()["folded_cells"], staggered.report()["max_skew_deg"], time.perf_counter() - start,
                  "H-type passage grid from pitch and stagger"))
-    for topology, blunt, shift, what in (
-            ("H", False, "auto", "H-type passage grid, periodic lines matched point for point with index offsets"),
-            ("H", False, "none", "H-type passage grid, axial matching (point i with point i): skewed extensions"),
-            ("O", False, "auto", "O block around the blade inside an H passage block"),
-            ("C", False, "auto", "C block around the blade and its wake inside an H passage block"),
-            ("C", True, "auto", "blunt blade: C block, base block behind the trailing edge, H block"),
-            ("O", True, "auto", "blunt blade: O block closing around the base inside an H block")):
+    for topology, blunt, shift, method, what in (
+            ("H", False, "auto", "algebraic",
+             "H-type passage grid, periodic lines matched point for point with index offsets"),
+            ("H", False, "auto", "elliptic", "the H-type passage solved by the elliptic equations: lines orthogonal "
+             "to both blades with the first cell"),
+            ("H", False, "none", "algebraic",
+             "H-type passage grid, axial matching (point i with point i): skewed extensions"),
+            ("O", False, "auto", "algebraic", "O block around the blade inside an H passage block"),
+            ("C", False, "auto", "algebraic", "C block around the blade and its wake inside an H passage block"),
+            ("C", True, "auto", "algebraic", "blunt blade: C block, base block behind the trailing edge, H block"),
+            ("O", True, "auto", "algebraic", "blunt blade: O block closing around the base inside an H block")):
         start = time.perf_counter()
         name = ("cascade-6412" + ("-blunt" if blunt else "") + ("" if topology == "H" else f"-{topology}")
-                + ("-axial" if shift == "none" else ""))
+                + ("-axial" if shift == "none" else "") + ("-elliptic" if method == "elliptic" else ""))
         blade = naca("6412", n=1001, sharp_te=False) if blunt else "6412"
         cascade = cascade_grid(blade, 0.8, inlet_angle=45.0, outlet_angle=15.0, topology=topology, ni=161, nj=49,
-                               first_cell=1e-3, periodic_shift=shift)
+                               first_cell=1e-3, periodic_shift=shift, method=method)
         blocks = cascade.multiblock.blocks
         io.write_plot3d(folder / f"{name}.x", blocks, ascii=False)
         io.write_cgns(folder / f"{name}.cgns", cascade.multiblock)
@@ -124,6 +128,10 @@ def _cfd_cases(folder: Path) -> list[tuple]:
         plot_grids(cascade.passages(3), folder / f"{name}.png",
                    title=f"NACA 6412{' blunt' if blunt else ''} cascade, {topology}-type, pitch 0.8, inlet 45 deg, "
                          "outlet 15 deg (3 passages)")
+        if topology == "H" and shift == "auto":  # where the algebraic lines leave the blades off the normal
+            plot_grids(cascade.passages(2), folder / f"{name}-le.png", zoom=(-0.02, 0.04, 0.775, 0.835),
+                       max_lines=1000, title=f"NACA 6412 cascade, H-type, {method}: the pressure side at blade 1's "
+                                             "leading edge")
         rows.append((name, sum(b.num_points for b in blocks), creport["folded_cells"], creport["max_skew_deg"],
                      time.perf_counter() - start, what))
     # 3-D elliptic wall control, sliding faces, held and mixed walls: sections before and after.
