@@ -17,6 +17,12 @@ void bind_stretching(py::module_& m) {
   m.def("tanh_two_sided", [](std::size_t n, double first, double last, double length) {
     return to_numpy(structured::tanh_two_sided(n, first, last, length));
   }, py::arg("n"), py::arg("first_spacing"), py::arg("last_spacing"), py::arg("length"));
+  m.def("ramped_tanh", [](std::size_t n, double first, double growth, double blend, double last, double length) {
+    return to_numpy(structured::ramped_tanh(n, first, growth, blend, last, length));
+  }, py::arg("n"), py::arg("first_spacing"), py::arg("growth"), py::arg("blend_spacing"), py::arg("last_spacing"),
+     py::arg("length"),
+     "float64 (n,) positions 0..1: spacings from first_spacing growing by at most growth (> 1) to blend_spacing, "
+     "then tanh_two_sided to last_spacing (spacings in the units of length).");
   m.def("validate_distribution", [](const py::handle& positions) {
     structured::validate_distribution(to_vector(positions, "distribution"), "distribution");
   }, py::arg("positions"));

@@ -200,6 +200,66 @@ std::vector<double> tanh_two_sided(std::size_t n, double first_spacing, double l
   return s;
 }
 
+std::size_t ramp_cells(double first_spacing, double growth, double blend_spacing) {
+  require(std::isfinite(growth) && growth > 1,
+          "ramped_tanh: growth is the largest ratio of neighbouring spacings and must be a finite number above 1, "
+          "got " + fmt(growth));
+  require(std::isfinite(first_spacing) && first_spacing > 0,
+          "ramped_tanh: first_spacing must be positive, got " + fmt(first_spacing));
+  require(std::isfinite(blend_spacing) && blend_spacing > 0,
+          "ramped_tanh: blend_spacing must be positive, got " + fmt(blend_spacing));
+  if (first_spacing >= blend_spacing) return 0;
+  // The tolerance keeps an exact power (blend = first * growth^m) at m cells.
+  return std::size_t(std::ceil(std::log(blend_spacing / first_spacing) / std::log(growth) - 1e-9));
+}
+
+std::vector<double> ramped_tanh(std::size_t n, double first_spacing, double growth, double blend_spacing,
+                                double last_spacing, double length) {
+  require_count(n, "ramped_tanh");
+  require_spacing(first_spacing, length, "first_spacing", "ramped_tanh");
+  require_spacing(last_spacing, length, "last_spacing", "ramped_tanh");
+  const std::size_t m = ramp_cells(first_spacing, growth, blend_spacing);
+  if (m == 0) return tanh_two_sided(n, first_spacing, last_spacing, length);
+  const double r = std::pow(blend_spacing / first_spacing, 1.0 / double(m));
+  std::vector<double> x(m + 1, 0.0);  // the ramp, physical
+  double h = first_spacing;
+  for (std::size_t k = 1; k <= m; ++k, h *= r) x[k] = x[k - 1] + h;
+  const double rest = length - x[m];
+  require(n >= m + 3 && rest > blend_spacing + last_spacing,
+          "ramped_tanh: a ramp from " + fmt(first_spacing) + " to " + fmt(blend_spacing) + " growing by at most " +
+              fmt(growth) + " takes " + std::to_string(m) + " cells over " + fmt(x[m]) + " and leaves " +
+              (n >= m + 1 ? std::to_string(n - m) : std::string("no")) + " of " + std::to_string(n) +
+              " points and " + fmt(rest) + " of the length " + fmt(length) +
+              " for the tanh part (it needs 3 points and more than its two end spacings); use more points, a "
+              "larger growth or a smaller blend_spacing");
+  std::vector<double> tail;
+  try {
+    tail = tanh_two_sided(n - m, blend_spacing, last_spacing, rest);
+  } catch (const InputError& e) {
+    throw InputError("ramped_tanh: after a ramp of " + std::to_string(m) + " cells (" + fmt(first_spacing) + " to " +
+                     fmt(blend_spacing) + "): " + e.what());
+  }
+  std::vector<double> s(n);
+  for (std::size_t k = 0; k <= m; ++k) s[k] = x[k] / length;
+  for (std::size_t k = 1; k < n - m; ++k) s[m + k] = (x[m] + rest * tail[k]) / length;
+  s.front() = 0.0;
+  s.back() = 1.0;
+  validate_distribution(s, "ramped_tanh");
+  // The tanh on the points the ramp leaves may grow faster than the ramp itself.
+  double worst = 1;
+  std::size_t at = 0;
+  for (std::size_t k = 1; k + 1 < n; ++k) {
+    const double a = s[k] - s[k - 1], b = s[k + 1] - s[k], q = std::max(a / b, b / a);
+    if (q > worst) { worst = q; at = k; }
+  }
+  require(worst <= growth * (1 + 1e-9),
+          "ramped_tanh: after a ramp of " + std::to_string(m) + " cells (" + fmt(first_spacing) + " to " +
+              fmt(blend_spacing) + ") the tanh on the other " + std::to_string(n - m) + " points grows by " +
+              fmt(worst) + " at point " + std::to_string(at) + ", more than the growth " + fmt(growth) +
+              "; use more points, a larger growth or a smaller blend_spacing");
+  return s;
+}
+
 void validate_distribution(const std::vector<double>& positions, const char* what) {
   const std::string who(what);
   require(positions.size() >= 2, who + ": a distribution needs at least 2 positions");

@@ -12,7 +12,7 @@ from .._arrays import real_array
 from .._core import structured as _s
 
 __all__ = ["uniform", "exponential", "geometric", "geometric_ratio", "tanh_one_sided", "tanh_two_sided",
-           "distribution", "check_distribution"]
+           "ramped_tanh", "distribution", "check_distribution"]
 
 
 def uniform(n: int) -> np.ndarray:
@@ -44,6 +44,17 @@ def tanh_one_sided(n: int, first_spacing: float, length: float = 1.0) -> np.ndar
 def tanh_two_sided(n: int, first_spacing: float, last_spacing: float, length: float = 1.0) -> np.ndarray:
     """Vinokur's two-sided tanh distribution; both end spacings are met exactly."""
     return _s.tanh_two_sided(int(n), float(first_spacing), float(last_spacing), float(length))
+
+
+def ramped_tanh(n: int, first_spacing: float, growth: float, blend_spacing: float, last_spacing: float,
+                length: float = 1.0) -> np.ndarray:
+    """``tanh_two_sided`` behind a geometric ramp: from 0 the spacings grow from ``first_spacing`` by
+    a constant ratio r <= ``growth`` (> 1) over the fewest cells that reach ``blend_spacing``, then
+    the two-sided tanh runs from ``blend_spacing`` to ``last_spacing`` (spacings in the units of
+    ``length``). No two neighbouring spacings differ by a ratio above ``growth``: InputError when
+    the ramp leaves fewer than 3 points for the tanh, or a tanh that would grow faster."""
+    return _s.ramped_tanh(int(n), float(first_spacing), float(growth), float(blend_spacing), float(last_spacing),
+                          float(length))
 
 
 def check_distribution(positions) -> np.ndarray:

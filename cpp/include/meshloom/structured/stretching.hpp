@@ -30,6 +30,23 @@ std::vector<double> tanh_one_sided(std::size_t n, double first_spacing, double l
 std::vector<double> tanh_two_sided(std::size_t n, double first_spacing, double last_spacing,
                                    double length);
 
+// tanh_two_sided behind a geometric ramp, for an end that must start much finer than the rest
+// (a blunt trailing edge's corner, where the surface meets a wall of first-cell spacing). From 0
+// the spacings are first_spacing * r^k, k = 0 .. m-1, with m the fewest cells for which
+// r = (blend_spacing / first_spacing)^(1/m) <= growth; the rest of the points are
+// tanh_two_sided(blend_spacing, last_spacing) over the rest of the length, so its first spacing is
+// first_spacing * r^m and the ramp joins it with the ratio r. first_spacing >= blend_spacing: no
+// ramp, tanh_two_sided itself. InputError for a growth that is not a finite number above 1, a
+// blend_spacing that is not positive, a ramp that leaves fewer than 3 points or too little length
+// for the tanh (the message says how many points the ramp takes), and a tanh on the points left
+// whose neighbouring spacings differ by more than growth: no two neighbouring spacings of the
+// result differ by a ratio above growth.
+std::vector<double> ramped_tanh(std::size_t n, double first_spacing, double growth, double blend_spacing,
+                                double last_spacing, double length);
+
+// Number of cells of ramped_tanh's geometric ramp (0 when first_spacing >= blend_spacing).
+std::size_t ramp_cells(double first_spacing, double growth, double blend_spacing);
+
 // InputError unless positions are finite, strictly increasing and run from 0 to 1.
 void validate_distribution(const std::vector<double>& positions, const char* what);
 
