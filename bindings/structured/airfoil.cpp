@@ -46,19 +46,22 @@ void bind_airfoil(py::module_& m) {
   }, py::arg("points"), py::arg("max_te_gap"), py::arg("sharp_tolerance"), py::arg("name"),
      (std::string("Checks a float64 (n, 2) contour (copied) and returns ") + kAirfoilDict + ".").c_str());
   m.def("redistribute_airfoil", [](const py::handle& points, std::size_t n, double le_spacing, double te_spacing,
-                                   std::size_t n_base, double max_te_gap, double sharp_tolerance) {
+                                   std::size_t n_base, double max_te_gap, double sharp_tolerance, double te_growth,
+                                   double te_blend_spacing) {
     auto p = to_points(points, "airfoil contour");
     structured::Airfoil a;
     {
       py::gil_scoped_release release;
       a = structured::redistribute(structured::make_airfoil(std::move(p), options(max_te_gap, sharp_tolerance)),
-                                   n, le_spacing, te_spacing, n_base);
+                                   n, le_spacing, te_spacing, n_base, te_growth, te_blend_spacing);
     }
     return airfoil_dict(std::move(a));
   }, py::arg("points"), py::arg("n"), py::arg("le_spacing"), py::arg("te_spacing"), py::arg("n_base"),
-     py::arg("max_te_gap"), py::arg("sharp_tolerance"),
+     py::arg("max_te_gap"), py::arg("sharp_tolerance"), py::arg("te_growth") = 0.0,
+     py::arg("te_blend_spacing") = 0.0,
      (std::string("Checks the contour (float64 (n, 2), copied), moves n points onto its spline with LE/TE "
-                  "clustering (spacings in chords) and returns ") + kAirfoilDict + ".").c_str());
+                  "clustering (spacings in chords; te_growth > 1: a geometric ramp from te_spacing to "
+                  "te_blend_spacing at each TE, 0: none) and returns ") + kAirfoilDict + ".").c_str());
   py::class_<NacaSection>(m, "NacaSection",
                           "A NACA 4- or 5-digit section (e.g. '0012', '2412', '23012', reflexed '23112'): chord 1, "
                           "LE at (0, 0).")

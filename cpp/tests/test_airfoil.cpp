@@ -211,6 +211,38 @@ TEST(Airfoil, BluntTrailingEdgeBase) {
   EXPECT_EQ(redistribute(naca("0012"), 201, 2e-3, 5e-4).base.count, 0u);
 }
 
+TEST(Airfoil, RedistributeGradesFromTheTrailingEdgeCorners) {
+  const Airfoil blunt = naca("0012", 1001, false);
+  const double first = 1e-5, growth = 1.2, blend = 0.8 / 252;
+  const Airfoil a = redistribute(blunt, 252, 0.0016, first, 2, growth, blend);
+  const Points& p = a.points;
+  ASSERT_EQ(p.count, 252u);
+  std::vector<double> h(p.count - 1);
+  for (std::size_t k = 0; k + 1 < p.count; ++k) h[k] = distance(p.at(k), p.at(k + 1), 2);
+  EXPECT_NEAR(h.front(), first * a.chord, 1e-3 * first);
+  EXPECT_NEAR(h.back(), first * a.chord, 1e-3 * first);
+  // Spline arc length against chords: the ratios hold to the spline's straightness, ~1e-4.
+  for (std::size_t k = 1; k < h.size(); ++k)
+    EXPECT_LE(std::max(h[k] / h[k - 1], h[k - 1] / h[k]), growth + 1e-3) << k;
+  // Mid-chord the spacing comes back toward the usual TE spacing's tanh (0.0141 chords; 0.0283 for
+  // the tanh from the first cell, 0.0205 with the ramp, whose 32 points a side the tanh lacks).
+  const Airfoil usual = redistribute(blunt, 252, 0.0016, blend, 2);
+  const Airfoil plain = redistribute(blunt, 252, 0.0016, first, 2);
+  auto mid = [](const Airfoil& f) {
+    std::size_t best = 0;
+    for (std::size_t k = 0; k < f.le_index; ++k)
+      if (std::abs(f.points.at(k)[0] - 0.5) < std::abs(f.points.at(best)[0] - 0.5)) best = k;
+    return distance(f.points.at(best), f.points.at(best + 1), 2);
+  };
+  EXPECT_LT(mid(a), 1.5 * mid(usual));
+  EXPECT_LT(mid(a), 0.75 * mid(plain));
+  EXPECT_GT(mid(plain), 1.9 * mid(usual));
+  EXPECT_THROW(redistribute(blunt, 252, 0.0016, first, 2, 1.0, blend), InputError);
+  EXPECT_THROW(redistribute(blunt, 252, 0.0016, first, 2, std::nan(""), blend), InputError);
+  EXPECT_THROW(redistribute(blunt, 252, 0.0016, first, 2, growth, 0.0), InputError);
+  EXPECT_THROW(redistribute(blunt, 60, 0.0016, first, 2, growth, 0.8 / 60), InputError);  // ramp too long
+}
+
 TEST(Airfoil, RedistributeRejectsImpossibleSpacings) {
   const Airfoil a = naca("0012", 201);
   expect_input_error([&] { redistribute(a, 21, 0.5, 0.6); }, "upper surface");

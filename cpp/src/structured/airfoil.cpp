@@ -177,7 +177,7 @@ double te_gap(const Airfoil& airfoil) {
 }
 
 Airfoil redistribute(const Airfoil& airfoil, std::size_t n, double le_spacing, double te_spacing,
-                     std::size_t n_base) {
+                     std::size_t n_base, double te_growth, double te_blend_spacing) {
   const Points& p = airfoil.points;
   validate(p, "airfoil contour", 5);
   require(p.dim == 2, "airfoil contour must be 2-D");
@@ -187,6 +187,12 @@ Airfoil redistribute(const Airfoil& airfoil, std::size_t n, double le_spacing, d
   require(n >= 5, "redistribute needs at least 5 surface points, got " + std::to_string(n));
   require(std::isfinite(le_spacing) && le_spacing > 0, "le_spacing must be positive, got " + fmt(le_spacing));
   require(std::isfinite(te_spacing) && te_spacing > 0, "te_spacing must be positive, got " + fmt(te_spacing));
+  require(te_growth == 0 || (std::isfinite(te_growth) && te_growth > 1),
+          "te_growth is the largest ratio of neighbouring surface spacings from the trailing edge and must be a "
+          "finite number above 1 (or 0 for no ramp), got " + fmt(te_growth));
+  require(te_growth == 0 || (std::isfinite(te_blend_spacing) && te_blend_spacing > 0),
+          "te_blend_spacing (where the trailing-edge ramp joins the tanh distribution) must be positive, got " +
+              fmt(te_blend_spacing));
   require(airfoil.sharp_te || n_base == 0 || n_base >= 2,
           "n_base must be at least 2 (both base corners), got " + std::to_string(n_base));
 
@@ -227,11 +233,21 @@ Airfoil redistribute(const Airfoil& airfoil, std::size_t n, double le_spacing, d
   const double upper_length = s_le * spline.length(), lower_length = (1 - s_le) * spline.length();
   auto distribute = [&](std::size_t count, double length, const char* surface) {
     try {
-      return tanh_two_sided(count, le_spacing * chord, te_spacing * chord, length);
+      if (te_growth == 0) return tanh_two_sided(count, le_spacing * chord, te_spacing * chord, length);
+      // The ramp starts at the TE, the far end of this LE-to-TE distribution.
+      auto f = ramped_tanh(count, te_spacing * chord, te_growth, te_blend_spacing * chord, le_spacing * chord, length);
+      std::vector<double> s(count);
+      for (std::size_t k = 0; k < count; ++k) s[k] = 1.0 - f[count - 1 - k];
+      s.front() = 0.0;
+      return s;
     } catch (const InputError& e) {
       throw InputError(std::string("redistribute: ") + surface + " surface (" + std::to_string(count) +
                        " points over " + fmt(length / chord) + " chords, LE spacing " + fmt(le_spacing) +
-                       ", TE spacing " + fmt(te_spacing) + " chords): " + e.what());
+                       ", TE spacing " + fmt(te_spacing) + " chords" +
+                       (te_growth == 0 ? std::string()
+                                       : ", ramp from the TE by te_growth " + fmt(te_growth) +
+                                             " up to te_blend_spacing " + fmt(te_blend_spacing)) +
+                       "): " + e.what());
     }
   };
   // Both surfaces are distributed from the LE, so a symmetric section gets mirrored points.

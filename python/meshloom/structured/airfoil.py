@@ -24,7 +24,7 @@ from .._core import structured as _s
 NacaSection = _s.NacaSection
 
 __all__ = ["Airfoil", "NacaSection", "airfoil_from_points", "naca", "read_airfoil", "redistribute",
-           "first_cell_height"]
+           "usual_te_spacing", "first_cell_height"]
 
 # Defaults of the C++ AirfoilOptions (airfoil.hpp).
 MAX_TE_GAP = 0.1
@@ -125,8 +125,26 @@ def airfoil_from_points(points, name: str = "", *, max_te_gap: float = MAX_TE_GA
     return _from_core(_s.make_airfoil(p, float(max_te_gap), float(sharp_tolerance), str(name)))
 
 
+def usual_te_spacing(n: int) -> float:
+    """The trailing-edge spacing (chords) that suits ``n`` surface points: 0.8 / n, 0.4 times the
+    uniform spacing of a surface's n / 2 intervals (airfoil_grid's default for a sharp TE, and where
+    ``redistribute``'s trailing-edge ramp hands over to the tanh by default)."""
+    return 0.8 / n
+
+
+def growth_ratio(value, name: str) -> float:
+    """``value`` as a float; InputError naming ``name`` unless it is a finite ratio above 1."""
+    if isinstance(value, bool):
+        raise InputError(f"{name} is a ratio of neighbouring spacings (a number above 1), got {value!r}")
+    v = positive_number(value, name)
+    if not v > 1:
+        raise InputError(f"{name} is a ratio of neighbouring spacings and must be above 1, got {value!r}")
+    return v
+
+
 def redistribute(airfoil, n: int, le_spacing: float, te_spacing: float, n_base: int | None = None, *,
-                 max_te_gap: float | None = None, sharp_tolerance: float = SHARP_TOLERANCE) -> Airfoil:
+                 max_te_gap: float | None = None, sharp_tolerance: float = SHARP_TOLERANCE,
+                 te_growth: float | None = None, te_blend_spacing: float | None = None) -> Airfoil:
     """``n`` points on the surface of ``airfoil`` (an Airfoil or a (n, 2) contour), from the upper
     TE over the LE to the lower TE, on a C2 cubic spline through its points.
 
@@ -136,12 +154,34 @@ def redistribute(airfoil, n: int, le_spacing: float, te_spacing: float, n_base: 
     sections mirrored points. A blunt TE also gets ``n_base`` uniform points on its base (corners
     included; None: about gap / te_spacing + 1, at least 3), in ``base``.
 
+    Corner grading: ``te_growth`` (a ratio, > 1, e.g. 1.2) puts a geometric ramp in front of the
+    tanh at each TE point: the spacing starts at ``te_spacing`` and grows by at most ``te_growth``
+    per point (the same ratio r <= te_growth throughout, over the fewest points that reach it)
+    until it reaches ``te_blend_spacing`` (chords; default ``usual_te_spacing(n)`` = 0.8 / n); from
+    there each surface is the two-sided tanh from that spacing to ``le_spacing``, joined with the
+    ratio r. For a blunt TE whose corners must take a first cell far below the surface spacing:
+    the tanh then keeps its usual end spacing, and mid-chord its usual resolution. No ramp when
+    ``te_spacing >= te_blend_spacing``. The ramp costs points: on NACA 0012 at n = 252 from 1e-5
+    it takes 32 a side, and mid-chord the spacing is 0.0205 chords (0.0283 for the tanh from
+    1e-5, 0.0141 for the tanh from 0.8 / n). InputError for a ratio that is not a finite number
+    above 1, a blend spacing that is not positive, a ramp that leaves a surface fewer than 3
+    points, and a tanh on the points left that would grow faster than ``te_growth`` (too few points
+    for the ramp: use more, a larger te_growth or a smaller te_blend_spacing).
+
     ``max_te_gap`` is the open-contour limit of ``airfoil_from_points``; None accepts whatever
     trailing edge an Airfoil already has (and uses the default for a plain array).
     """
     n = integer_at_least(n, "n", 5)
     le_spacing = positive_number(le_spacing, "le_spacing")
     te_spacing = positive_number(te_spacing, "te_spacing")
+    if te_growth is None:
+        if te_blend_spacing is not None:
+            raise InputError("te_blend_spacing ends the trailing-edge ramp: give te_growth too")
+        te_growth, te_blend_spacing = 0.0, 0.0
+    else:
+        te_growth = growth_ratio(te_growth, "te_growth")
+        te_blend_spacing = usual_te_spacing(n) if te_blend_spacing is None else positive_number(
+            te_blend_spacing, "te_blend_spacing")
     n_base = 0 if n_base is None else integer_at_least(n_base, "n_base", 2)
     if isinstance(airfoil, Airfoil):
         points, name, rev, notes = airfoil.points, airfoil.name, airfoil.reversed, airfoil.notes
@@ -150,7 +190,8 @@ def redistribute(airfoil, n: int, le_spacing: float, te_spacing: float, n_base: 
         points = real_array(airfoil, "airfoil contour", ndim=2, last=(2,))
         name, rev, notes = "", False, []
         gap = MAX_TE_GAP if max_te_gap is None else float(max_te_gap)
-    d = _s.redistribute_airfoil(points, n, le_spacing, te_spacing, n_base, gap, float(sharp_tolerance))
+    d = _s.redistribute_airfoil(points, n, le_spacing, te_spacing, n_base, gap, float(sharp_tolerance), te_growth,
+                                te_blend_spacing)
     return _from_core(d, name=name, reversed_=rev, notes=notes)
 
 

@@ -54,8 +54,12 @@ double te_gap(const Airfoil& airfoil);
 // le_spacing and te_spacing (in chords), so an odd n gives a symmetric section symmetric points.
 // A blunt TE also gets `n_base` points (corners included, uniform) on its base; n_base = 0 picks
 // about gap / te_spacing + 1 points, at least 3. InputError for spacings that cannot be met.
+// te_growth > 1 grades each surface from its TE point: the spacing starts at te_spacing and grows
+// geometrically by at most te_growth per point until it reaches te_blend_spacing (chords), then
+// runs on as the two-sided tanh to le_spacing (ramped_tanh in stretching.hpp); for a blunt TE whose
+// corner spacing must be a first cell far below the surface spacing. te_growth = 0: no ramp.
 Airfoil redistribute(const Airfoil& airfoil, std::size_t n, double le_spacing, double te_spacing,
-                     std::size_t n_base = 0);
+                     std::size_t n_base = 0, double te_growth = 0, double te_blend_spacing = 0);
 
 // A NACA designation (4 or 5 digits, "NACA" prefix, spaces and hyphens allowed).
 //  4-digit MPTT: max camber M/100 at P/10 chord, thickness TT/100.
