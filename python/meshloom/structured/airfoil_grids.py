@@ -26,7 +26,7 @@ import numpy as np
 
 from .._arrays import integer_at_least, non_negative_number, positive_number
 from .._core import InputError, MeshingError
-from .airfoil import Airfoil, redistribute
+from .airfoil import Airfoil, growth_ratio, redistribute, usual_te_spacing
 from .grid import StructuredGrid
 from .elliptic import INTERIOR_CONTROLS, elliptic
 from .farfield_reach import REACHED, march_to_farfield
@@ -270,7 +270,7 @@ def _le_spacing(n: int, airfoil: Airfoil) -> float:
 
 
 def _te_spacing(n: int) -> float:
-    return 0.8 / n
+    return usual_te_spacing(n)
 
 
 def points_for_growth(first_cell: float, distance: float, max_growth: float) -> int:
@@ -289,7 +289,7 @@ def airfoil_grid(airfoil: Airfoil, topology: str = "C", ni: int = 350, nj: int |
                  farfield: float = 15.0, method: str = "hyperbolic", wake_points: int | None = None,
                  le_spacing: float | None = None, te_spacing: float | None = None, dissipation: float = 0.4,
                  interior_control: str = "initial", max_growth: float | None = None, tolerance: float = 1e-8,
-                 max_iterations: int = 200, progress=None) -> AirfoilGrid:
+                 max_iterations: int = 200, te_growth: float | None = None, progress=None) -> AirfoilGrid:
     """A body-fitted grid around ``airfoil`` (a meshloom.structured.airfoil.Airfoil).
 
     topology: "C" (wake cut; around a blunt trailing edge a base block fills the wake between the
@@ -304,7 +304,7 @@ def airfoil_grid(airfoil: Airfoil, topology: str = "C", ni: int = 350, nj: int |
     ni x nj points (C and O): around the airfoil and the wake x wall to farfield. first_cell and
     farfield are in chords; le_spacing / te_spacing (chords) default to values that suit ni (the
     LE spacing at most 0.6 of the section's nose radius; around a blunt trailing edge the C-grid's
-    TE spacing is first_cell, see below). The C and O marching falls short of the
+    TE spacing is first_cell, see below, graded by te_growth). The C and O marching falls short of the
     farfield where its lines fan out when the outer steps are few and large; such a grid is marched
     again, from the same first cell, toward a farther distance until its nearest outer point is at
     the farfield (farfield_reach.py; ``marched_to`` and the notes say how far it was marched, its
@@ -312,6 +312,16 @@ def airfoil_grid(airfoil: Airfoil, topology: str = "C", ni: int = 350, nj: int |
     A blunt C-grid's base block has wake_points x m points: its lines along the wake are the C block's
     wake lines (first spacing first_cell off the base, a wall) and the m points across the base are
     clustered from both corners with first_cell, growing by at most BASE_GROWTH (base_across).
+    te_growth: C- and O-grids: the largest ratio (> 1) of neighbouring surface spacings on a
+        geometric ramp from each TE point, from the TE spacing up to the one that suits the surface's
+        point count (0.8 / points on the surface, chords), where the usual two-sided tanh to the LE
+        spacing takes over (redistribute's te_growth). Default None: BASE_GROWTH (1.2) for a blunt
+        C-grid whose TE spacing defaulted to first_cell, so that the surface gets back toward the
+        usual spacing mid-chord (NACA 0012 blunt, 350 x 100, 1e-5: 0.0205 chords, 0.0283 without
+        the ramp, 0.0141 for the sharp TE; the ramp takes 32 of the 126 points a side); no ramp
+        otherwise. A default ramp that does not fit the surface's points (too few for the ramp
+        and a tanh growing by at most BASE_GROWTH) falls back to no ramp, with a note; a te_growth
+        given that does not fit is an InputError.
     wake_points: points on each wake half of a C-grid (default ni // 7).
     interior_control: the elliptic method's interior control, "initial" (from the hyperbolic grid),
         "thomas-middlecoff" or "none" (see meshloom.structured.elliptic).
@@ -341,7 +351,9 @@ def airfoil_grid(airfoil: Airfoil, topology: str = "C", ni: int = 350, nj: int |
     max_iterations = integer_at_least(max_iterations, "max_iterations", 1)
     if wake_points is not None:
         wake_points = integer_at_least(wake_points, "wake_points", 2)
-    build = dict(topology=topology, ni=ni, first_cell=first_cell, farfield=farfield, method=method,
+    if te_growth is not None:
+        te_growth = growth_ratio(te_growth, "te_growth")
+    build = dict(te_growth=te_growth, topology=topology, ni=ni, first_cell=first_cell, farfield=farfield, method=method,
                  wake_points=wake_points, le_spacing=le_spacing, te_spacing=te_spacing, dissipation=dissipation,
                  interior_control=interior_control, tolerance=tolerance, max_iterations=max_iterations,
                  progress=progress)
@@ -398,7 +410,8 @@ def airfoil_grid(airfoil: Airfoil, topology: str = "C", ni: int = 350, nj: int |
 
 def _airfoil_grid(airfoil: Airfoil, topology: str, ni: int, nj: int, first_cell: float, farfield: float, method: str,
                   wake_points: int | None, le_spacing: float | None, te_spacing: float | None, dissipation: float,
-                  interior_control: str, tolerance: float, max_iterations: int, progress) -> AirfoilGrid:
+                  interior_control: str, tolerance: float, max_iterations: int, te_growth: float | None,
+                  progress) -> AirfoilGrid:
     topology = str(topology).upper()
     if topology not in TOPOLOGIES:
         raise InputError(f"topology must be one of {', '.join(TOPOLOGIES)}, got '{topology}'")
@@ -458,6 +471,10 @@ def _airfoil_grid(airfoil: Airfoil, topology: str, ni: int, nj: int, first_cell:
     if topology == "H":
         from .airfoil_h import h_grid
 
+        if te_growth is not None:
+            raise InputError("te_growth grades the surface of C- and O-grids from the trailing edge; an H-grid's "
+                             "blocks meet on the cut behind a sharp trailing edge with its te_spacing")
+
         n_side = ni // 2
         blocks, walls, h_notes = h_grid(airfoil, ni, nj, first_cell, farfield,
                                         le_spacing or _le_spacing(n_side, airfoil), te_spacing or 0.8 / n_side,
@@ -489,12 +506,29 @@ def _airfoil_grid(airfoil: Airfoil, topology: str, ni: int, nj: int, first_cell:
         # A blunt base is a wall: the wake lines leave its corners with the first cell (the base
         # block's cells off the base), and the surface meets them there with the same spacing. With
         # the usual TE spacing the C block's wall line jumped ~300x at the corners and the march
-        # folded (NACA 0012, 350 x 100, first cell 1e-5: layer 5); the price is coarser mid-chord
-        # spacing (there 0.028 chords, 0.014 with the usual TE spacing).
+        # folded (NACA 0012, 350 x 100, first cell 1e-5: layer 5). From the corners the spacing
+        # grows by BASE_GROWTH up to the usual TE spacing, and the usual tanh runs on from there:
+        # without that ramp the tanh from the first cell left the mid-chord spacing 0.028 chords
+        # (0.014 with the usual TE spacing; 0.0205 with the ramp, which takes 32 points a side).
         te = te_spacing or (_te_spacing(n_surf) if airfoil.sharp_te else first_cell)
+        growth = te_growth
+        if growth is None and not airfoil.sharp_te and not te_spacing:
+            growth = BASE_GROWTH
+        le = le_spacing or _le_spacing(n_surf, airfoil)
         # The base block's points across the base come from base_across, not redistribute's.
-        foil = redistribute(airfoil, n_surf, le_spacing or _le_spacing(n_surf, airfoil), te,
-                            None if airfoil.sharp_te else 2)
+        n_base = None if airfoil.sharp_te else 2
+        try:
+            foil = redistribute(airfoil, n_surf, le, te, n_base, te_growth=growth,
+                                te_blend_spacing=None if growth is None else _te_spacing(n_surf))
+        except InputError as error:
+            if te_growth is not None:
+                raise
+            # Too few surface points for the ramp (e.g. ni 120, first cell 1e-5: it would take 38 of
+            # the 44 points on each side, and the tanh on the other 6 jump): the tanh from the
+            # first cell, as without it.
+            foil = redistribute(airfoil, n_surf, le, te, n_base)
+            notes.append(f"the surface is not graded from the trailing-edge corners ({error}); its spacing grows "
+                         "from the first cell as one tanh")
         surface = foil.points[::-1]  # clockwise: lower TE -> LE -> upper TE
         te_ds = float(np.linalg.norm(surface[1] - surface[0])) if airfoil.sharp_te else first_cell * chord
         jump = float(np.linalg.norm(surface[1] - surface[0])) / te_ds
@@ -519,7 +553,8 @@ def _airfoil_grid(airfoil: Airfoil, topology: str, ni: int, nj: int, first_cell:
                          f"edge, clustered from both corners with the first cell across the base and along the wake")
     else:
         if airfoil.sharp_te:
-            foil = redistribute(airfoil, ni, le_spacing or _le_spacing(ni, airfoil), te_spacing or _te_spacing(ni))
+            foil = redistribute(airfoil, ni, le_spacing or _le_spacing(ni, airfoil), te_spacing or _te_spacing(ni),
+                                te_growth=te_growth, te_blend_spacing=None if te_growth is None else _te_spacing(ni))
             loop = foil.points[::-1][:-1]  # clockwise; a closed loop does not repeat its first point
             # The marching treats the TE as a convex corner (hyperbolic.hpp): its line leaves along
             # the bisector with the requested spacing, but the wall meets it at nearly 180 degrees.
@@ -530,7 +565,8 @@ def _airfoil_grid(airfoil: Airfoil, topology: str, ni: int, nj: int, first_cell:
             te = te_spacing or _te_spacing(ni)
             n_base = _base_points(airfoil, te)
             n_surf = ni + 1 - n_base
-            foil = redistribute(airfoil, n_surf, le_spacing or _le_spacing(n_surf, airfoil), te, n_base)
+            foil = redistribute(airfoil, n_surf, le_spacing or _le_spacing(n_surf, airfoil), te, n_base,
+                                te_growth=te_growth, te_blend_spacing=None if te_growth is None else _te_spacing(ni))
             # Clockwise: lower TE -> LE -> upper TE, then down the base (its corners are on the surface).
             loop = np.vstack([foil.points[::-1], foil.base[::-1][1:-1]])
             # The base's corners end wall ranges, so that the report leaves them out as edges: the
