@@ -78,7 +78,7 @@ TEST(Stretching, RampedTanhGrowsFromTheFirstSpacingByAtMostTheRatio) {
 }
 
 TEST(Stretching, RampedTanhRejectsBadRatiosAndRampsThatDoNotFit) {
-  for (double g : {1.0, 0.9, -1.2, std::nan(""), INFINITY})
+  for (double g : {1.0, 0.9, -1.2, std::nan(""), double(INFINITY)})
     EXPECT_THROW(ramped_tanh(100, 1e-5, g, 1e-2, 1e-2, 1.0), InputError) << g;
   EXPECT_THROW(ramped_tanh(100, 1e-5, 1.2, 0.0, 1e-2, 1.0), InputError);
   try {  // 38 ramp cells leave 2 of 40 points
