@@ -143,6 +143,7 @@ SECTIONS = [("airfoil", "Airfoil grids"), ("elliptic", "Elliptic 2-D: control fu
             ("topologies", "Airfoil and cascade topologies"), ("ogrid_te", "O-grid around a sharp trailing edge"),
             ("cascade_blunt", "Cascades with blunt trailing edges"),
             ("cascade_shift", "Cascade passages: index-shifted periodic matching"),
+            ("cascade_elliptic", "Cascade passages: elliptic smoothing"),
             ("hyperbolic_3d", "Hyperbolic 3-D extrusion"), ("elliptic_3d", "Elliptic 3-D grids"),
             ("elliptic_3d_wall", "Elliptic 3-D wall control"), ("elliptic_3d_slide", "Elliptic 3-D sliding faces"),
             ("elliptic_3d_hold", "Elliptic 3-D held walls"),

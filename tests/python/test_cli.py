@@ -88,7 +88,8 @@ def test_demo_writes_every_case(tmp_path):
              "ogive-body", "wing", "elliptic-cube", "elliptic-cylinder", "elliptic-sphere", "elliptic-annulus-2d",
              "elliptic-annulus-3d",
              "channel", "naca0012-C", "naca0012-C-elliptic", "naca0012-C-layers", "naca4415-O", "naca0012-blunt-C",
-             "naca0012-O", "naca2412-H", "cascade-6412", "cascade-6412-axial", "cascade-6412-O", "cascade-6412-C",
+             "naca0012-O", "naca2412-H", "cascade-6412", "cascade-6412-elliptic", "cascade-6412-axial", "cascade-6412-O",
+             "cascade-6412-C",
              "cascade-6412-blunt-C", "cascade-6412-blunt-O", "cascade-6412-stagger30", "layers-ellipse",
              "layers-ellipse-eps0.25-undamped", "layers-ellipse-eps0", "layers-ellipse-eps1", "layers-corner",
              "layers-cavity-corner",
@@ -121,6 +122,10 @@ def test_demo_writes_every_case(tmp_path):
                       for case in ("cascade-6412", "cascade-6412-axial"))
     assert shifted["periodic_shift"] != [0, 0] and axial["periodic_shift"] == [0, 0]
     assert shifted["max_skew_deg_outflow"] < axial["max_skew_deg_outflow"]
+    smoothed = json.loads((tmp_path / "cascade-6412-elliptic-report.json").read_text())
+    assert smoothed["converged"] and smoothed["wall_orthogonality_max_deviation_deg"] < 0.05
+    for case in ("cascade-6412-le", "cascade-6412-elliptic-le"):
+        assert (tmp_path / f"{case}.png").read_bytes()[:8] == PNG
     assert (tmp_path / "elliptic-3d-wall.png").read_bytes()[:8] == PNG
     assert (tmp_path / "elliptic-3d-sliding.png").read_bytes()[:8] == PNG
     assert (tmp_path / "elliptic-3d-hold.png").read_bytes()[:8] == PNG

@@ -2,7 +2,7 @@
 
 The algebraic H passage (transfinite interpolation in pieces cut at the blade edges, Hermite
 blending only between the noses) has kinks where its pieces meet and lines that leave the blades
-up to 35-44 degrees off the normal near the leading and trailing edges, with first cells 0.8-2.9
+28-44 degrees off the normal near the leading and trailing edges, with first cells 0.69-1.46
 times the request there. The elliptic solver (lecture 3.4) solves it from that start with
 Hilgenstock-White wall control on both blades, j = 0 and j = nj - 1 (``wall_range`` and
 ``wall_range_top``) and the requested first cell, and interior control from the algebraic grid:
