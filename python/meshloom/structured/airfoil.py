@@ -149,9 +149,9 @@ def redistribute(airfoil, n: int, le_spacing: float, te_spacing: float, n_base: 
     TE over the LE to the lower TE, on a C2 cubic spline through its points.
 
     The leading edge is found on the spline (the point farthest from the TE midpoint) and becomes
-    point ``le_index = (n - 1) // 2`` exactly. Each surface gets a two-sided tanh distribution in arc
-    length with end spacings ``le_spacing`` and ``te_spacing`` in chords; odd n gives symmetric
-    sections mirrored points. A blunt TE also gets ``n_base`` uniform points on its base (corners
+    point ``le_index = n // 2`` exactly (the middle one for odd n). Each surface gets a two-sided
+    tanh distribution in arc length with end spacings ``le_spacing`` and ``te_spacing`` in chords;
+    odd n gives symmetric sections mirrored points. A blunt TE also gets ``n_base`` uniform points on its base (corners
     included; None: about gap / te_spacing + 1, at least 3), in ``base``.
 
     Corner grading: ``te_growth`` (a ratio, > 1, e.g. 1.2) puts a geometric ramp in front of the
