@@ -134,8 +134,14 @@ TEST(EllipticTranslated, BadPairsAreInputErrors) {
   o.wake_points = 3;
   EXPECT_THROW(elliptic_2d(exact, o), InputError);
   o = strip_options(25, 3);
+  o.translated_pairs.clear();
+  o.translation = {0, 0};
   o.wall_range_top = {4, 5};  // no point between its ends
   o.wall_control = true;
   o.wall_range = {0, 10};
+  EXPECT_THROW(elliptic_2d(exact, o), InputError);
+  o = strip_options(25, 3);
+  o.wall_control = true;
+  o.wall_range = {0, 24};  // its points would float with the pair
   EXPECT_THROW(elliptic_2d(exact, o), InputError);
 }

@@ -265,6 +265,7 @@ def test_cascade_command_plot3d_and_help(tmp_path, capsys):
 def test_cascade_command_errors(tmp_path, capsys, args, message):
     assert main(["cascade", *args, "-o", str(tmp_path / "g.x")]) == 2
     assert message in capsys.readouterr().err
+    assert not (tmp_path / "g.x").exists()  # nothing written, an unconverged grid included
 
 
 def test_phantom_command_writes_image_and_truth(tmp_path, capsys):

@@ -46,6 +46,7 @@ struct Solver {
   // their orientation: (i + di, -1) is (ni - 1 - i - di, 1); below a translated pair it is the ghost.
   std::size_t node(long i, long j) const {
     if (periodic) i = ((i % long(ni - 1)) + long(ni - 1)) % long(ni - 1);
+    // Only stencils centred strictly inside a pair's range reach j = -1, so below[i] >= 0 here.
     if (j < 0 && !below.empty()) return ghost(std::size_t(i));
     if (j < 0) {
       i = long(ni) - 1 - i;
@@ -439,9 +440,21 @@ EllipticResult elliptic_2d(const Grid2& initial, const EllipticOptions& o) {
   std::vector<std::size_t> points;  // (i, j) flat index of each unknown
   const std::size_t i_first = S.periodic ? 0 : 1;
   // A translated pair's j = 0 points strictly inside its range (its ends are corners of the block).
-  std::vector<char> paired_inside(ni, 0);
+  std::vector<char> paired_inside(ni, 0), copied_inside(ni, 0);  // on j = 0 and on j = nj - 1
   for (const auto& pair : o.translated_pairs)
-    for (std::size_t i = pair.first + 1; i < pair.last; ++i) paired_inside[i] = 1;
+    for (std::size_t i = pair.first + 1; i < pair.last; ++i) {
+      paired_inside[i] = 1;
+      copied_inside[std::size_t(S.below[i])] = 1;
+    }
+  // A wall point must stay where it is: none may be a floating pair point.
+  auto check_wall = [&](const std::array<std::size_t, 2>& range, const std::vector<char>& floating,
+                        const std::string& name) {
+    for (std::size_t i = range[0] + 1; i < range[1]; ++i)
+      require(!floating[i], name + " (" + std::to_string(range[0]) + ", " + std::to_string(range[1]) +
+                                ") overlaps a translated pair at point " + std::to_string(i));
+  };
+  if (ranged && o.wall_control) check_wall(o.wall_range, paired_inside, "wall_range");
+  if (top_ranged) check_wall(o.wall_range_top, copied_inside, "wall_range_top");
   for (std::size_t i = i_first; i + 1 < ni; ++i)
     for (std::size_t j = 0; j + 1 < nj; ++j) {
       const bool cut = j == 0 && wake > 0 && i >= 1 && i + 1 < wake;
@@ -474,7 +487,8 @@ EllipticResult elliptic_2d(const Grid2& initial, const EllipticOptions& o) {
     // pair: its own would keep the initial grid's kink there (an algebraic grid's lines meet the
     // periodic line at an angle), and across thin cells that kink is worth P ~ gamma / alpha ~
     // 1e2-1e3, which the smoothing spread into the field (NACA 6412 passage: points slid 0.19
-    // chords and folded). Unsmoothed (smoothing_passes 0) the initial grid's control is kept.
+    // chords and folded). With P unsmoothed (smoothing_passes 0) the initial grid's P and Q are
+    // kept there, whatever the passes of Q.
     for (std::size_t i = 0; i < ni && o.smoothing_passes > 0; ++i)
       if (paired_inside[i] && S.unknown[S.at(i, 0)] >= 0) {
         const std::size_t q = S.at(i, 0), up = S.at(i, 1), down = S.at(std::size_t(S.below[i]), nj - 2);
@@ -494,6 +508,11 @@ EllipticResult elliptic_2d(const Grid2& initial, const EllipticOptions& o) {
   {
     std::vector<double> p2(ni * nj), q2(ni * nj);
     auto is_unknown = [&](std::size_t q) { return S.unknown[q] >= 0; };
+    // A translated copy on j = nj - 1 has no control of its own: its master's (on j = 0) stands in.
+    std::vector<std::size_t> control_of(ni * nj);
+    for (std::size_t q = 0; q < ni * nj; ++q) control_of[q] = q;
+    for (std::size_t i = 0; i < S.below.size(); ++i)
+      if (S.below[i] >= 0) control_of[S.at(std::size_t(S.below[i]), nj - 1)] = S.at(i, 0);
     for (int pass = 0; pass < std::max(o.smoothing_passes, q_passes); ++pass) {
       p2 = S.P;
       q2 = S.Q;
@@ -501,7 +520,7 @@ EllipticResult elliptic_2d(const Grid2& initial, const EllipticOptions& o) {
         const std::size_t q = points[k], i = q / nj, j = q % nj;
         const auto& st = stencils[k];
         if (pass < o.smoothing_passes && j >= 1 && is_unknown(S.at(i, j - 1)) && is_unknown(S.at(i, j + 1)))
-          p2[q] = 0.5 * S.P[q] + 0.25 * (S.P[S.at(i, j - 1)] + S.P[S.at(i, j + 1)]);
+          p2[q] = 0.5 * S.P[q] + 0.25 * (S.P[S.at(i, j - 1)] + S.P[control_of[S.at(i, j + 1)]]);
         if (pass < q_passes && is_unknown(st.e) && is_unknown(st.w))
           q2[q] = 0.5 * S.Q[q] + 0.25 * (S.Q[st.e] + S.Q[st.w]);
       }

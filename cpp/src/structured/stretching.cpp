@@ -221,27 +221,31 @@ std::vector<double> ramped_tanh(std::size_t n, double first_spacing, double grow
   const std::size_t m = ramp_cells(first_spacing, growth, blend_spacing);
   if (m == 0) return tanh_two_sided(n, first_spacing, last_spacing, length);
   const double r = std::pow(blend_spacing / first_spacing, 1.0 / double(m));
+  // Its length in closed form, checked before anything of its size is allocated (a growth of
+  // 1 + 1e-8 asks for ~1e9 cells).
+  const double ramp_length = first_spacing * (std::pow(r, double(m)) - 1) / (r - 1), rest = length - ramp_length;
+  require(n >= m + 3 && rest > blend_spacing + last_spacing,
+          "ramped_tanh: a ramp from " + fmt(first_spacing) + " to " + fmt(blend_spacing) + " growing by at most " +
+              std::to_string(growth) + " takes " + std::to_string(m) + " cells over " + fmt(ramp_length) +
+              " and leaves " + (n >= m + 1 ? std::to_string(n - m) + " of " + std::to_string(n) + " points"
+                                           : std::string("none of the ") + std::to_string(n) + " points") +
+              " and " + fmt(rest) + " of the length " + fmt(length) +
+              " for the tanh part (it needs 3 points and more than its two end spacings); use more points, a "
+              "larger growth or a smaller blend_spacing");
   std::vector<double> x(m + 1, 0.0);  // the ramp, physical
   double h = first_spacing;
   for (std::size_t k = 1; k <= m; ++k, h *= r) x[k] = x[k - 1] + h;
-  const double rest = length - x[m];
-  require(n >= m + 3 && rest > blend_spacing + last_spacing,
-          "ramped_tanh: a ramp from " + fmt(first_spacing) + " to " + fmt(blend_spacing) + " growing by at most " +
-              fmt(growth) + " takes " + std::to_string(m) + " cells over " + fmt(x[m]) + " and leaves " +
-              (n >= m + 1 ? std::to_string(n - m) : std::string("no")) + " of " + std::to_string(n) +
-              " points and " + fmt(rest) + " of the length " + fmt(length) +
-              " for the tanh part (it needs 3 points and more than its two end spacings); use more points, a "
-              "larger growth or a smaller blend_spacing");
+  const double tail_length = length - x[m];
   std::vector<double> tail;
   try {
-    tail = tanh_two_sided(n - m, blend_spacing, last_spacing, rest);
+    tail = tanh_two_sided(n - m, blend_spacing, last_spacing, tail_length);
   } catch (const InputError& e) {
     throw InputError("ramped_tanh: after a ramp of " + std::to_string(m) + " cells (" + fmt(first_spacing) + " to " +
                      fmt(blend_spacing) + "): " + e.what());
   }
   std::vector<double> s(n);
   for (std::size_t k = 0; k <= m; ++k) s[k] = x[k] / length;
-  for (std::size_t k = 1; k < n - m; ++k) s[m + k] = (x[m] + rest * tail[k]) / length;
+  for (std::size_t k = 1; k < n - m; ++k) s[m + k] = (x[m] + tail_length * tail[k]) / length;
   s.front() = 0.0;
   s.back() = 1.0;
   validate_distribution(s, "ramped_tanh");

@@ -56,21 +56,24 @@ def patch_markers(grid: MultiBlockGrid) -> list[str]:
     taken = {m for m in labelled if m is not None}
     renamed: dict[str, str] = {}
     out = []
+    def fresh(marker: str) -> str:
+        """``marker``, or with _2, _3... where a label already took it (the same name, the same marker)."""
+        if marker not in renamed:
+            unique, count = marker, 1
+            while unique in taken:
+                count += 1
+                unique = f"{marker}_{count}"
+            renamed[marker] = unique
+            taken.add(unique)
+        return renamed[marker]
+
     for p, marker, side in zip(grid.boundaries, labelled, sides):
         if marker is None and side is not None:
             k, upper = side
-            marker = f"periodic{k + 1 if k else ''}_{'upper' if upper else 'lower'}"
-            if marker not in renamed:
-                unique, count = marker, 1
-                while unique in taken:
-                    count += 1
-                    unique = f"{marker}_{count}"
-                renamed[marker] = unique
-                taken.add(unique)
-            marker = renamed[marker]
+            marker = fresh(f"periodic{k + 1 if k else ''}_{'upper' if upper else 'lower'}")
         elif marker is None:
             shared = len({b for b, f in unconnected if f == p.face}) > 1
-            marker = f"periodic_{p.face}_{p.block}" if shared else f"periodic_{p.face}"
+            marker = fresh(f"periodic_{p.face}_{p.block}" if shared else f"periodic_{p.face}")
         out.append(marker)
     return out
 

@@ -278,6 +278,13 @@ def _le_spacing(n: int, airfoil: Airfoil) -> float:
     return min(0.4 / n, 0.6 * airfoil.nose_radius / airfoil.chord)
 
 
+def _unramped_note(notes: list[str], te_growth, te_spacing: float, blend_spacing: float) -> None:
+    """A te_growth the user gave that grades nothing: the TE spacing is not below the blend spacing."""
+    if te_growth is not None and te_spacing >= blend_spacing:
+        notes.append(f"te_growth {te_growth:g} has no effect: the trailing-edge spacing {te_spacing:.3g} chords is not "
+                     f"below the usual one it would grow to ({blend_spacing:.3g}); give a smaller te_spacing")
+
+
 def _te_spacing(n: int) -> float:
     return usual_te_spacing(n)
 
@@ -526,6 +533,7 @@ def _airfoil_grid(airfoil: Airfoil, topology: str, ni: int, nj: int, first_cell:
         le = le_spacing or _le_spacing(n_surf, airfoil)
         # The base block's points across the base come from base_across, not redistribute's.
         n_base = None if airfoil.sharp_te else 2
+        _unramped_note(notes, te_growth, te, _te_spacing(n_surf))
         try:
             foil = redistribute(airfoil, n_surf, le, te, n_base, te_growth=growth,
                                 te_blend_spacing=None if growth is None else _te_spacing(n_surf))
@@ -562,7 +570,9 @@ def _airfoil_grid(airfoil: Airfoil, topology: str, ni: int, nj: int, first_cell:
                          f"edge, clustered from both corners with the first cell across the base and along the wake")
     else:
         if airfoil.sharp_te:
-            foil = redistribute(airfoil, ni, le_spacing or _le_spacing(ni, airfoil), te_spacing or _te_spacing(ni),
+            te = te_spacing or _te_spacing(ni)
+            _unramped_note(notes, te_growth, te, _te_spacing(ni))
+            foil = redistribute(airfoil, ni, le_spacing or _le_spacing(ni, airfoil), te,
                                 te_growth=te_growth, te_blend_spacing=None if te_growth is None else _te_spacing(ni))
             loop = foil.points[::-1][:-1]  # clockwise; a closed loop does not repeat its first point
             # The marching treats the TE as a convex corner (hyperbolic.hpp): its line leaves along
@@ -574,8 +584,9 @@ def _airfoil_grid(airfoil: Airfoil, topology: str, ni: int, nj: int, first_cell:
             te = te_spacing or _te_spacing(ni)
             n_base = _base_points(airfoil, te)
             n_surf = ni + 1 - n_base
+            _unramped_note(notes, te_growth, te, _te_spacing(n_surf))
             foil = redistribute(airfoil, n_surf, le_spacing or _le_spacing(n_surf, airfoil), te, n_base,
-                                te_growth=te_growth, te_blend_spacing=None if te_growth is None else _te_spacing(ni))
+                                te_growth=te_growth, te_blend_spacing=None if te_growth is None else _te_spacing(n_surf))
             # Clockwise: lower TE -> LE -> upper TE, then down the base (its corners are on the surface).
             loop = np.vstack([foil.points[::-1], foil.base[::-1][1:-1]])
             # The base's corners end wall ranges, so that the report leaves them out as edges: the

@@ -359,9 +359,12 @@ def cascade_grid(blade, pitch: float, *, chord: float = 1.0, stagger: float | No
     check_method(method, topology)
     tolerance = positive_number(tolerance, "tolerance")
     max_iterations = integer_at_least(max_iterations, "max_iterations", 1)
-    grid = _algebraic_cascade(blade, pitch, chord, stagger, inlet_angle, outlet_angle, topology, ni, nj, first_cell,
-                              upstream, downstream, blade_points, le_spacing, te_spacing, orthogonal, nose,
-                              o_thickness, o_layers, periodic_shift, progress)
+    grid = _algebraic_cascade(blade, pitch, chord=chord, stagger=stagger, inlet_angle=inlet_angle,
+                              outlet_angle=outlet_angle, topology=topology, ni=ni, nj=nj, first_cell=first_cell,
+                              upstream=upstream, downstream=downstream, blade_points=blade_points,
+                              le_spacing=le_spacing, te_spacing=te_spacing, orthogonal=orthogonal, nose=nose,
+                              o_thickness=o_thickness, o_layers=o_layers, periodic_shift=periodic_shift,
+                              progress=progress)
     if method == "algebraic":
         return grid
     start = time.perf_counter()
@@ -369,7 +372,7 @@ def cascade_grid(blade, pitch: float, *, chord: float = 1.0, stagger: float | No
     return dataclasses.replace(smoothed, seconds=grid.seconds + time.perf_counter() - start)
 
 
-def _algebraic_cascade(blade, pitch, chord, stagger, inlet_angle, outlet_angle, topology, ni, nj, first_cell,
+def _algebraic_cascade(blade, pitch, *, chord, stagger, inlet_angle, outlet_angle, topology, ni, nj, first_cell,
                        upstream, downstream, blade_points, le_spacing, te_spacing, orthogonal, nose, o_thickness,
                        o_layers, periodic_shift, progress) -> CascadeGrid:
     """cascade_grid's algebraic grid (the arguments as there, topology checked)."""

@@ -120,6 +120,8 @@ def elliptic(grid, *, periodic_i: bool = False, wake_points: int = 0, wall_contr
     move = np.asarray(translation, dtype=float) if np.shape(translation) == (2,) else None
     if move is None or not np.all(np.isfinite(move)):
         raise InputError(f"translation must be two finite numbers (x, y), got {translation!r}")
+    if not pairs and np.any(move != 0):
+        raise InputError("translation moves translated_pairs' points onto their partners: give the pairs too")
     if linear_solver not in LINEAR_SOLVERS:
         raise InputError(f"linear_solver must be one of {', '.join(LINEAR_SOLVERS)}, got {linear_solver!r}")
     with progress_callback(progress, int(np.prod(np.shape(points)[:2]))) as callback:
@@ -143,19 +145,25 @@ def _index_pair(value) -> bool:
 
 
 def _translated_pairs(value) -> list[tuple[int, int, int]]:
-    """(first, last, offset) triples: first, last non-negative, offset any integer."""
+    """(first, last, offset) triples: first, last non-negative, offset any integer (within 2^62)."""
+    message = "translated_pairs must be a list of (first, last, offset) triples of integers, first and last >= 0"
+    if isinstance(value, (str, bytes)) or not hasattr(value, "__iter__"):
+        raise InputError(f"{message}, got {value!r}")
     out = []
     for pair in value:
-        ok = np.shape(pair) == (3,) and all(isinstance(v, (int, np.integer)) and not isinstance(v, bool) for v in pair)
-        if not ok or pair[0] < 0 or pair[1] < 0:
-            raise InputError(f"translated_pairs must be (first, last, offset) triples of integers, first and last "
-                             f">= 0, got {pair!r}")
+        ok = np.shape(pair) == (3,) and _count(pair[0]) and _count(pair[1]) and _integer(pair[2])
+        if not ok or max(pair[0], pair[1], abs(pair[2])) >= 2 ** 62:
+            raise InputError(f"{message}, got {pair!r}")
         out.append((int(pair[0]), int(pair[1]), int(pair[2])))
     return out
 
 
+def _integer(value) -> bool:
+    return isinstance(value, (int, np.integer)) and not isinstance(value, bool)
+
+
 def _count(value) -> bool:
-    return isinstance(value, (int, np.integer)) and not isinstance(value, bool) and value >= 0
+    return _integer(value) and value >= 0
 
 
 def _choice(label, value, names, aliases):

@@ -140,6 +140,14 @@ def test_unnamed_periodic_patches_without_a_connection_are_told_apart_by_face(tm
     assert set(marker_points(tmp_path / "n.su2")) == set(su2_markers(grid))
 
 
+def test_an_unconnected_unnamed_periodic_patch_gives_way_to_a_label(tmp_path):
+    grid = MultiBlockGrid([passage()], [], [BoundaryPatch(0, "imin", "periodic"),
+                                            BoundaryPatch(0, "imax", "periodic", "periodic_imin")])
+    assert su2_markers(grid) == ["periodic_imin_2", "periodic_imin"]
+    write_su2(tmp_path / "u.su2", grid)
+    assert set(marker_points(tmp_path / "u.su2")) == set(su2_markers(grid))
+
+
 def test_unnamed_periodic_markers_give_way_to_labels_and_a_patch_on_both_sides_is_refused(tmp_path):
     block, pitch = passage(), 0.7
     link = Connection(0, "imin", 0, "imax", (1,), translation=(0.0, pitch))

@@ -180,3 +180,17 @@ def test_airfoil_grid_bad_te_growth(value):
 def test_h_grid_refuses_te_growth():
     with pytest.raises(meshloom.InputError, match="te_growth"):
         airfoil_grid(naca("0012"), "H", 200, 40, te_growth=1.2)
+
+
+def test_a_ramp_of_a_billion_cells_is_refused_before_it_is_built():
+    import time
+
+    start = time.perf_counter()
+    with pytest.raises(meshloom.InputError, match="takes .* cells"):
+        ramped_tanh(50, 1e-6, 1 + 1e-8, 0.1, 0.01)
+    assert time.perf_counter() - start < 1.0  # no 1e9-cell ramp was summed first
+
+
+def test_te_growth_that_grades_nothing_says_so():
+    grid = airfoil_grid(naca("0012"), "C", ni=200, nj=40, first_cell=1e-4, farfield=10, te_growth=1.2)
+    assert any("te_growth 1.2 has no effect" in note for note in grid.report()["notes"])

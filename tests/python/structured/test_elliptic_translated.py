@@ -46,6 +46,21 @@ def test_a_sheared_strip_comes_back_through_its_periodic_lines(offset, seed, sol
     np.testing.assert_array_equal(p[first + offset:last + offset + 1, -1], p[first:last + 1, 0] + [0.0, HEIGHT])
 
 
+@pytest.mark.parametrize("passes", [(5, 0), 5])
+def test_an_exact_strip_stays_under_smoothed_control_through_its_pairs(passes):
+    """Spacing periodic along i (P != 0, constant across): the initial control makes it exact, and
+    smoothing across the passage must not change it, the copies on j = nj - 1 included."""
+    ni, nj, offset = 33, 13, 4
+    i, j = np.meshgrid(np.arange(ni), np.arange(nj), indexing="ij")
+    dx = LENGTH / (ni - 1)
+    x = dx * (i + 0.25 * np.sin(2 * np.pi * i / offset)) - j / (nj - 1) * offset * dx
+    exact = np.stack([x, HEIGHT * j / (nj - 1)], axis=-1)
+    out = elliptic(exact, wall_control=False, smoothing_passes=passes, translated_pairs=[(0, ni - 1 - offset, offset)],
+                   translation=(0.0, HEIGHT), tolerance=1e-11)
+    assert out.converged
+    np.testing.assert_allclose(out.grid.points, exact, rtol=0, atol=1e-10)
+
+
 def test_held_periodic_lines_keep_the_points_they_were_given():
     exact = sheared_strip(25, 13, 3)
     out = elliptic(wobbled(exact, 3, 0.015, 1), wall_control=False, interior_control="none", tolerance=1e-11)
@@ -94,6 +109,14 @@ def test_both_walls_of_a_channel_get_orthogonal_lines_and_the_first_cell():
     (dict(wall_range=(0, 10), wall_range_top=(4, 5), wall_control=True), r"wall_range_top: need i0 \+ 2 <= i1"),
     (dict(wall_range_top=(0, 24)), "wall control, which is off"),
     (dict(wall_range_top=(0, 1.5), wall_control=True, wall_range=(0, 24)), "two non-negative integers"),
+    (dict(translated_pairs=[(0, 21, 3)], translation=(0.0, HEIGHT), wall_control=True, wall_range=(0, 24)),
+     "wall_range \\(0, 24\\) overlaps a translated pair at point 1"),
+    (dict(translated_pairs=[(0, 10, 3)], translation=(0.0, HEIGHT), wall_control=True, wall_range=(12, 24),
+          wall_range_top=(0, 24)), "wall_range_top \\(0, 24\\) overlaps a translated pair at point 4"),
+    (dict(translation=(0.0, HEIGHT)), "give the pairs too"),
+    (dict(translated_pairs=None), "list of \\(first, last, offset\\) triples"),
+    (dict(translated_pairs=[(0, 21, "3")]), "triples"),
+    (dict(translated_pairs=[(0, 2 ** 63, 3)]), "triples"),
 ])
 def test_bad_pairs_and_top_walls_are_input_errors(kwargs, message):
     options = dict(wall_control=False, interior_control="none")

@@ -49,7 +49,7 @@ double te_gap(const Airfoil& airfoil);
 
 // The points of `airfoil` moved onto a C2 cubic spline through them (chord-length knots): `n`
 // points from the upper TE over the LE to the lower TE (both TE points included; for a sharp TE
-// they coincide). The leading edge, found on the spline, is point le_index = (n - 1) / 2 exactly.
+// they coincide). The leading edge, found on the spline, is point le_index = n / 2 exactly.
 // Each surface gets Vinokur's two-sided tanh distribution in arc length with end spacings
 // le_spacing and te_spacing (in chords), so an odd n gives a symmetric section symmetric points.
 // A blunt TE also gets `n_base` points (corners included, uniform) on its base; n_base = 0 picks
