@@ -19,9 +19,9 @@ The periodic lines are held where the algebraic grid put them (point for point o
 before). The solver can take them as translated pairs instead (``elliptic(translated_pairs=...)``)
 and they then float so that lines cross them smoothly. On the eleven passages of
 benchmarks/cascade_elliptic.py floating downstream pairs removed the kinks there (8-21 deg ->
-0.6-1.4 deg), unfolded, but took 30-263 iterations instead of 28-44 (71 s at 321 x 97: a floating
+0.6-1.4 deg), unfolded, but took 30-188 iterations instead of 28-44 (23 s at 321 x 97: a floating
 line's place along the periodic line is tied only weakly, through the thin cells beside it) and
-made NACA 23012's worst cell worse (62.4 -> 70.4 deg); upstream, where an H-grid's lines fan into
+made NACA 23012's worst cell worse (62.4 -> 70.1 deg); upstream, where an H-grid's lines fan into
 the leading edge from both sides of the periodic line (kinks up to 80 deg next to it), floating
 lines bent into the nose and folded. Held lines are the default for that reason.
 """
