@@ -120,7 +120,7 @@ struct EllipticResult {
 // InputError for a non-planar grid, fewer than 3 x 3 points, bad options (a sliding side that is a
 // cut, or j = 0 under wall control), a wake cut whose halves do not coincide, a periodic grid
 // whose first and last i-lines differ, translated pairs that are not one translation apart (or
-// overlap, or leave the grid), or a folded initial grid; MeshingError if the iteration
+// overlap, or leave the grid, or hold points of a wall range), or a folded initial grid; MeshingError if the iteration
 // cannot avoid folding a cell.
 EllipticResult elliptic_2d(const Grid2& initial, const EllipticOptions& options = {});
 
