@@ -17,7 +17,9 @@ Lednicer::
     ...
 
 The format is told from the line after the name: two integer-valued numbers of at least 2 are
-Lednicer counts, anything else is the first Selig point. Fortran exponents (1.0D-03) are read.
+Lednicer counts when the blocks after them have those lengths and both start at the leading edge,
+or when the line cannot be the first point of the contour that follows (it lies off it); otherwise
+(e.g. a Selig file in mm whose trailing edge is '150 20') it is the first Selig point. Fortran exponents (1.0D-03) are read.
 Bad files raise ``meshloom.InputError`` naming the file and line.
 """
 from __future__ import annotations
@@ -89,16 +91,27 @@ def parse_airfoil_dat(text: str, source: str = "airfoil file") -> tuple[str, np.
     if counts is not None and len(counts) == 2 and _looks_like_counts(counts):
         n_upper, n_lower = int(counts[0]), int(counts[1])
         coords = [(no, pair(no, s)) for no, s in data[1:]]
-        if len(coords) != n_upper + n_lower:
+        xy = np.array([c for _, c in coords], dtype=float).reshape(-1, 2)
+        matches = len(coords) == n_upper + n_lower
+        # Two whole numbers may also be a Selig file's first point (coordinates in mm: a trailing
+        # edge at '150 20'). Lednicer counts match the blocks' lengths and each block starts at the
+        # leading edge; a Selig first point continues the contour from the next one.
+        if not (matches and _blocks_start_at_le(xy, n_upper)) and _continues(np.array(counts), xy):
+            return name, _selig(body, pair, source), "selig"
+        if not matches:
             raise InputError(f"{source}, line {counts_no}: Lednicer counts say {n_upper} upper and {n_lower} lower "
-                             f"points, but the file has {len(coords)} coordinate lines")
-        xy = np.array([c for _, c in coords], dtype=float)
+                             f"points, but the file has {len(coords)} coordinate lines (and the line is not the "
+                             "first point of a Selig contour: it lies off the others)")
         upper, lower = xy[:n_upper], xy[n_upper:]
         if np.array_equal(upper[0], lower[0]):
             lower = lower[1:]  # the shared leading edge, once
         return name, np.concatenate([upper[::-1], lower]), "lednicer"
+    return name, _selig(body, pair, source), "selig"
 
-    # Selig: one block of coordinates; blank lines only around it.
+
+def _selig(body: list[tuple[int, str]], pair, source: str) -> np.ndarray:
+    """The points of a Selig body (line number, stripped text), one block with blank lines only
+    around it."""
     coords = []
     seen_gap = None
     for no, s in body:
@@ -117,11 +130,31 @@ def parse_airfoil_dat(text: str, source: str = "airfoil file") -> tuple[str, np.
         raise InputError(f"{source}: the coordinates start near the leading edge (x = {xy[0, 0]:g}); Selig "
                          "files run from the trailing edge over the leading edge back to the trailing edge. "
                          "Is this a Lednicer file without its point counts?")
-    return name, xy, "selig"
+    return xy
 
 
 def _looks_like_counts(values: list[float]) -> bool:
     return all(math.isfinite(v) and v >= 2 and v == int(v) for v in values)
+
+
+def _blocks_start_at_le(xy: np.ndarray, n_upper: int) -> bool:
+    """Whether the Lednicer blocks (the first ``n_upper`` points, then the rest) both start near
+    the leading edge: within a quarter of the x-extent of the smallest x."""
+    if not 0 < n_upper < len(xy):
+        return False
+    near = xy[:, 0].min() + 0.25 * np.ptp(xy[:, 0])
+    return bool(xy[0, 0] <= near and xy[n_upper, 0] <= near)
+
+
+def _continues(point: np.ndarray, xy: np.ndarray) -> bool:
+    """Whether ``point`` can be the first point of a Selig contour whose other points are ``xy``:
+    it lies within their bounding box grown by their largest step, and is no farther from the
+    next point than that step."""
+    if len(xy) < 2:
+        return False
+    step = float(np.max(np.linalg.norm(np.diff(xy, axis=0), axis=1)))
+    inside = np.all(point >= xy.min(axis=0) - step) and np.all(point <= xy.max(axis=0) + step)
+    return bool(inside and np.linalg.norm(point - xy[0]) <= step)
 
 
 def read_airfoil(path, *, max_te_gap: float = MAX_TE_GAP, sharp_tolerance: float = SHARP_TOLERANCE) -> Airfoil:
