@@ -15,6 +15,17 @@ ProgressArg = Union[None, bool, Callable[[float, str], None]]
 AUTO_THRESHOLD = 2_000_000
 
 
+def prepare(progress: ProgressArg) -> None:
+    """Load what the bars of ``progress`` need (tqdm and its write lock) now, ahead of a timed
+    region: in a fresh process they took 30-95 ms and 10 ms, more than the NACA 0012 C-grid
+    (350 x 100, 17 ms) whose seconds they were counted in. Only for ``True``: the default (None)
+    shows bars for work of AUTO_THRESHOLD points and more, which outlasts the import."""
+    if progress is True:
+        from tqdm import tqdm
+
+        tqdm.get_lock()
+
+
 @contextmanager
 def progress_callback(progress: ProgressArg, size: int = 0) -> Iterator[Optional[Callable[[float, str], None]]]:
     """Yields the callback to hand to ``_core``: the user's own callable, a tqdm bar (``True``, or

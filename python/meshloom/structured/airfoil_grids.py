@@ -26,9 +26,10 @@ import numpy as np
 
 from .._arrays import integer_at_least, non_negative_number, positive_number
 from .._core import InputError, MeshingError
+from ..progress import prepare as prepare_progress
 from .airfoil import Airfoil, growth_ratio, redistribute, usual_te_spacing
 from .grid import StructuredGrid
-from .elliptic import INTERIOR_CONTROLS, elliptic
+from .elliptic import INTERIOR_CONTROLS, elliptic, floor_note
 from .farfield_reach import REACHED, march_to_farfield
 from .folds import check_unfolded, folded_mask
 from .hyperbolic import hyperbolic, layer_distances
@@ -150,6 +151,9 @@ class AirfoilGrid:
             "converged": all(s["converged"] for s in solves) if solves else None,
             "elliptic_residual": max(s["residual"] for s in solves) if solves else None,
             "elliptic_iterations": max(s["iterations"] for s in solves) if solves else None,
+            # The residual that round-off leaves at these first cells (elliptic.residual_floor): a
+            # tolerance below it cannot be met, whatever the iterations.
+            "elliptic_residual_floor": max(s["residual_floor"] for s in solves) if solves else None,
             "notes": list(self.notes) + self._first_cell_misses(height, where),
         }
 
@@ -173,11 +177,9 @@ class AirfoilGrid:
     def farfield_distances(self) -> np.ndarray:
         """Distance of each farfield boundary point from the airfoil's nearest contour point, in the
         contour's units."""
-        from scipy.spatial import cKDTree
-
         multi = self.multiblock()
         outer = np.concatenate([_patch_points(multi, p) for p in multi.boundaries if p.kind == "farfield"])
-        return cKDTree(self.airfoil.points).query(outer)[0]
+        return nearest_distances(self.airfoil.points, outer)
 
     def _edge_cells(self) -> dict[int, list[int]]:
         """Cell columns (i) of each block at the ends of its wall ranges: the trailing edge of C and
@@ -190,6 +192,19 @@ class AirfoilGrid:
             cells = {i0 - 1, i0, i1 - 1, i1}
             out.setdefault(n, []).extend(sorted(c for c in cells if 0 <= c < size))
         return out
+
+
+def nearest_distances(points: np.ndarray, queries: np.ndarray) -> np.ndarray:
+    """Per point of ``queries`` (float64 (m, 2)) the distance to the nearest of ``points`` (float64
+    (n, 2)), exact: all pairs, in chunks of about 4M. A KD-tree (scipy.spatial) answers the same,
+    but importing it took 0.34 s in a fresh process, 20 times the hyperbolic C-grid it served
+    (NACA 0012, 350 x 100: 17 ms); all pairs of its 201 contour and 350 outer points take ~1 ms."""
+    out = np.empty(len(queries))
+    step = max(1, (1 << 22) // max(1, len(points)))
+    for a in range(0, len(queries), step):
+        d = queries[a:a + step, None, :] - points[None, :, :]
+        out[a:a + step] = np.sqrt(np.einsum("ijk,ijk->ij", d, d).min(axis=1))
+    return out
 
 
 def wall_offsets(wall: np.ndarray, first: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
@@ -289,6 +304,28 @@ def _te_spacing(n: int) -> float:
     return usual_te_spacing(n)
 
 
+# The smallest first cell, as a fraction of the grid's extent (the size of its coordinates):
+# positions round at ~2.2e-16 of that, i.e. at ~2.2e-5 of a first cell at this bound. Measured on
+# NACA 0012 (350 x 100, farfield 15, coordinates to ~16 chords): C and O grids held the first cell
+# within 1e-4 % at 1e-11 chords (6e-13 of the extent) and missed it by 0.5 % at 1e-15, 3.6 % at
+# 1e-16 (the O-grid folded there); elliptic C and O solves converged at 1e-11 chords only to a
+# tolerance of 7e-4 (their round-off floor is ~2.2e-16 x extent / first cell). The cascade H
+# passage was within 0.05 % at 1e-12 chords, 12 % off at 1e-14, folded at 1e-16.
+FIRST_CELL_RESOLUTION = 1e-11
+
+
+def check_first_cell_resolved(first_cell: float, extent: float, where: str) -> None:
+    """InputError unless ``first_cell`` (chords) is at least FIRST_CELL_RESOLUTION times
+    ``extent``, the size of the grid's coordinates in chords (``where`` says how it is reckoned)."""
+    smallest = FIRST_CELL_RESOLUTION * extent
+    if first_cell < smallest:
+        eps = float(np.finfo(float).eps)
+        raise InputError(f"first cell {first_cell:g} chords is below what double precision resolves in this grid: "
+                         f"{where} ({extent:.3g} chords), where positions round at ~{eps * extent:.2g} chords; a first "
+                         f"cell must be at least {FIRST_CELL_RESOLUTION:g} of that extent, {smallest:.2g} chords "
+                         f"(rounding then stays below {eps / FIRST_CELL_RESOLUTION:.1g} of it)")
+
+
 def points_for_growth(first_cell: float, distance: float, max_growth: float) -> int:
     """The fewest points from a wall to ``distance`` whose geometric layers from ``first_cell``
     (layer_distances) grow by at most the ratio ``max_growth`` (> 1) from one layer to the next."""
@@ -362,6 +399,8 @@ def airfoil_grid(airfoil: Airfoil, topology: str = "C", ni: int = 350, nj: int |
     # Before any first-cell check: a farfield inside the body is the problem, not the first cell.
     if farfield <= 0.5:
         raise InputError(f"farfield {farfield:g} chords lies inside or at the body; use several chords (15 is usual)")
+    reach = float(np.max(np.abs(airfoil.points))) / airfoil.chord + farfield
+    check_first_cell_resolved(first_cell, reach, "its coordinates reach ~farfield + the section's size")
     dissipation = non_negative_number(dissipation, "dissipation")
     tolerance = positive_number(tolerance, "tolerance")
     max_iterations = integer_at_least(max_iterations, "max_iterations", 1)
@@ -444,11 +483,11 @@ def _airfoil_grid(airfoil: Airfoil, topology: str, ni: int, nj: int, first_cell:
         raise InputError(f"first cell {first_cell} chords with {nj} points cannot grow toward a farfield "
                          f"{farfield} chords away: it is too large (uniform spacing would be {farfield / (nj - 1):.3g})")
     notes: list[str] = list(airfoil.notes)
-    start = time.perf_counter()
+    if topology == "H":  # imported here (airfoil_h imports cascade, which imports this module), untimed
+        from .airfoil_h import elliptic_h_blocks, h_grid
+    prepare_progress(progress)
+    start = time.perf_counter()  # the grid's work only: no imports below it
     blocks, walls = None, None
-    from scipy.spatial import cKDTree
-
-    contour = cKDTree(airfoil.points)
     uncorrected: list[tuple[StructuredGrid, str]] = []  # the march to the farfield and the note, if corrected
     marched_to = None
 
@@ -471,7 +510,8 @@ def _airfoil_grid(airfoil: Airfoil, topology: str, ni: int, nj: int, first_cell:
                 check_unfolded(grid.points, f"{topology}-grid marched to {far:.3g} chords", "the march before is kept")
             return grid, own
 
-        reach = march_to_farfield(to, farfield, lambda built: contour.query(built[0].points[:, -1])[0].min() / chord)
+        reach = march_to_farfield(to, farfield,
+                                  lambda built: nearest_distances(airfoil.points, built[0].points[:, -1]).min() / chord)
         grid, own = reach.grid
         notes.extend(own)
         if reach.passes:
@@ -485,8 +525,6 @@ def _airfoil_grid(airfoil: Airfoil, topology: str, ni: int, nj: int, first_cell:
         return grid
 
     if topology == "H":
-        from .airfoil_h import h_grid
-
         if te_growth is not None:
             raise InputError("te_growth grades the surface of C- and O-grids from the trailing edge; an H-grid's "
                              "blocks meet on the cut behind a sharp trailing edge with its te_spacing")
@@ -497,8 +535,6 @@ def _airfoil_grid(airfoil: Airfoil, topology: str, ni: int, nj: int, first_cell:
                                         progress=progress)
         notes += h_notes
         if method == "elliptic":
-            from .airfoil_h import elliptic_h_blocks
-
             if interior_control != "initial":
                 raise InputError(f"interior_control '{interior_control}' applies to C- and O-grids: an H block is "
                                  "solved with its TFI grid's own control functions")
@@ -507,6 +543,8 @@ def _airfoil_grid(airfoil: Airfoil, topology: str, ni: int, nj: int, first_cell:
                 blocks, h_notes = elliptic_h_blocks(blocks, walls, first_cell * airfoil.chord, tolerance=tolerance,
                                                     max_iterations=max_iterations, progress=progress)
             notes += h_notes
+            notes += [n for b in blocks.blocks if "elliptic" in b.metadata
+                      for n in [floor_note(b.metadata["elliptic"], tolerance, f"elliptic {b.name} block")] if n]
         else:
             notes.append(f"H-grids are algebraic (TFI with Hermite blending at the wall): method '{method}' "
                          "(marching) does not apply to them; method 'elliptic' smooths the TFI blocks")
@@ -637,6 +675,7 @@ def _airfoil_grid(airfoil: Airfoil, topology: str, ni: int, nj: int, first_cell:
         if not solved.converged:
             notes.append(f"elliptic solve stopped at residual {solved.residual:.2e} after {solved.iterations} "
                          "iterations (not converged)")
+            notes += [n for n in [floor_note(solved.summary(), tolerance)] if n]
         notes.append(f"elliptic: {solved.iterations} iterations, residual {solved.residual:.2e}")
         grid = StructuredGrid(solved.grid.points, name=grid.name, metadata={"elliptic": solved.summary()})
         if blocks is not None:

@@ -64,11 +64,13 @@ import numpy as np
 
 from .._arrays import integer_at_least, positive_number
 from .._core import InputError, MeshingError
+from ..progress import prepare as prepare_progress
 from .airfoil import Airfoil, naca, read_airfoil, redistribute
-from .airfoil_grids import clustered_base
+from .airfoil_grids import check_first_cell_resolved, clustered_base
 from .cascade_blunt import base_block, base_figures, base_point_count, blunt_o_loop
 from .cascade_elliptic import check_method, smooth_passage
 from .cascade_shift import best_shift, resolve_shift, shifted_pairs
+from .elliptic import floor_note, residual_floor
 from .folds import check_unfolded, fold_count, folded_cells, folded_mask
 from .grid import StructuredGrid
 from .multiblock import BoundaryPatch, Connection, MultiBlockGrid
@@ -175,6 +177,8 @@ class CascadeGrid:
             "converged": self.elliptic["converged"] if self.elliptic else None,
             "elliptic_residual": self.elliptic["residual"] if self.elliptic else None,
             "elliptic_iterations": self.elliptic["iterations"] if self.elliptic else None,
+            # The residual that round-off leaves at these first cells (elliptic.residual_floor).
+            "elliptic_residual_floor": self.elliptic.get("residual_floor") if self.elliptic else None,
             **{f"max_skew_deg_{name}": float(np.nanmax(qualities[b].fields["max_angle_deviation_deg"][i0:i1 + 1]))
                for name, (b, (i0, i1)) in zip(("inflow", "outflow"), self.extensions)},
             "notes": list(self.notes),
@@ -369,7 +373,10 @@ def cascade_grid(blade, pitch: float, *, chord: float = 1.0, stagger: float | No
         return grid
     start = time.perf_counter()
     smoothed = smooth_passage(grid, tolerance, max_iterations, progress)
-    return dataclasses.replace(smoothed, seconds=grid.seconds + time.perf_counter() - start)
+    seconds = grid.seconds + time.perf_counter() - start
+    info = dict(smoothed.elliptic, residual_floor=residual_floor(smoothed.multiblock.blocks[0].points))
+    notes = smoothed.notes + [n for n in [floor_note(info, tolerance, "elliptic passage")] if n]
+    return dataclasses.replace(smoothed, seconds=seconds, elliptic=info, notes=notes)
 
 
 def _algebraic_cascade(blade, pitch, *, chord, stagger, inlet_angle, outlet_angle, topology, ni, nj, first_cell,
@@ -390,9 +397,12 @@ def _algebraic_cascade(blade, pitch, *, chord, stagger, inlet_angle, outlet_angl
     if n_rest < 10:
         raise InputError(f"ni = {ni} leaves {n_rest - 2} points for the inflow and outflow extensions after "
                          f"{n_blade} on the blade: use ni >= {n_blade + 8} or fewer blade_points")
+    check_first_cell_resolved(first_cell, upstream + downstream + 1.0 + pitch,
+                              "the passage reaches ~upstream + downstream + 1 + pitch")
     foil = _section(blade)
     notes: list[str] = list(foil.notes)
-    start = time.perf_counter()
+    prepare_progress(progress)
+    start = time.perf_counter()  # the grid's work only: no imports below it
 
     # The section with the same number of points on both surfaces (odd total: the LE in the middle).
     le_ds = le_spacing or 0.4 / n_blade
@@ -868,7 +878,7 @@ def _o_type(placed, upper, lower, s, chord, gamma, beta1, beta2, n_rest, upstrea
     The H block's lines leave the outer line orthogonally with the O block's outer spacing.
     Around a blunt trailing edge the loop takes in the base (``base``, lower TE -> upper TE) and
     starts at its middle point, where the outer line's two halves then meet (see blunt_o_loop)."""
-    from .hyperbolic import hyperbolic, layer_distances
+    from .hyperbolic import hyperbolic, layer_distances  # loaded already (airfoil_grids); tests patch it here
 
     o_thickness = positive_number(o_thickness, "o_thickness")
     n_o = _block_layers(o_layers, nj, first_cell, o_thickness, "O", notes)
@@ -961,7 +971,7 @@ def _c_type(placed, s, chord, gamma, beta1, beta2, n, n_rest, upstream, downstre
     The wake cut is a connection of the C block with itself, as in an airfoil C-grid. Behind a blunt
     trailing edge (``base``, lower TE -> upper TE) a wake line leaves each TE point and both end on
     the outlet plane; a base block fills the strip between them, connected along both (block 2)."""
-    from .hyperbolic import hyperbolic, layer_distances
+    from .hyperbolic import hyperbolic, layer_distances  # loaded already (airfoil_grids); tests patch it here
 
     thickness = positive_number(thickness, "o_thickness")
     n_c = _block_layers(layers, nj, first_cell, thickness, "C", notes)

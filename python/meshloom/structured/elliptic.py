@@ -16,7 +16,7 @@ from .._core import structured as _s
 from ..progress import ProgressArg, progress_callback
 from .grid import StructuredGrid
 
-__all__ = ["EllipticResult", "elliptic"]
+__all__ = ["EllipticResult", "elliptic", "residual_floor", "floor_note"]
 
 WALL_CONTROLS = ("hilgenstock-white", "hold", "none")
 INTERIOR_CONTROLS = ("initial", "thomas-middlecoff", "none")
@@ -36,11 +36,61 @@ class EllipticResult:
     first_cell_max_error: float  # largest |first height / requested - 1| there
     multigrid: bool              # the linear solves ran on multigrid to the end (no fallback to LU)
     krylov_iterations: int       # BiCGSTAB iterations over all multigrid solves
+    residual_floor: float = 0.0  # round-off floor of the residual on the result (residual_floor())
 
     def summary(self) -> dict:
-        """Whether the solve converged, its residual and iterations, as plain values (for reports)."""
+        """Whether the solve converged, its residual, iterations and round-off floor, as plain
+        values (for reports)."""
         return {"converged": bool(self.converged), "residual": float(self.residual),
-                "iterations": int(self.iterations)}
+                "iterations": int(self.iterations), "residual_floor": float(self.residual_floor)}
+
+
+def residual_floor(points) -> float:
+    """The relative residual that round-off alone leaves on a grid (float64 (ni, nj, 2)): a stored
+    position is exact to about eps = 2.2e-16 of its size |r|, and the residual is a point's
+    Jacobi correction over its smaller local spacing min(|r_xi|, |r_eta|) (central differences),
+    so it cannot fall much below eps |r| / min(|r_xi|, |r_eta|), the largest over the interior
+    points. A C-grid's wake lines keep the first cell out to the outflow, ~farfield chords from
+    the origin: eps (farfield + 1) / first cell. An O-grid's first cells are at the body, |r| ~ 1
+    chord. Measured (NACA 0012, 350 x 100, tolerance 1e-8, 150-300 iterations): C-grids at
+    farfield 5, 15 and 40 and first cells 3e-8 - 3e-7 stalled at 0.9-1.7 times this floor, the
+    O-grid at 1e-8 at 1.01 times; with a tolerance of 2-4 times the floor they converged in 17-30
+    iterations (C and O down to first cells of 1e-11)."""
+    p = np.asarray(points, dtype=float)
+    if p.ndim != 3 or p.shape[0] < 3 or p.shape[1] < 3:
+        return 0.0
+    r_xi = 0.5 * np.linalg.norm(p[2:, 1:-1] - p[:-2, 1:-1], axis=-1)
+    r_eta = 0.5 * np.linalg.norm(p[1:-1, 2:] - p[1:-1, :-2], axis=-1)
+    spacing = np.minimum(r_xi, r_eta)
+    size = np.linalg.norm(p[1:-1, 1:-1], axis=-1)
+    ok = spacing > 0
+    return float(np.finfo(float).eps * np.max(size[ok] / spacing[ok])) if np.any(ok) else 0.0
+
+
+# A solve that stops unconverged with its residual within this factor of its round-off floor has
+# met the floor, not too few iterations; a tolerance of MET_FACTOR times the floor is met (C-grids
+# stalled at up to 1.7 times it and converged with 2-4 times it).
+NEAR_FLOOR = 5.0
+MET_FACTOR = 4.0
+
+
+def floor_note(summary: dict, tolerance: float, what: str = "elliptic solve") -> str | None:
+    """For a solve's summary() that stopped unconverged near its round-off floor: a note that the
+    tolerance is below the floor, with a tolerance that can be met; None otherwise."""
+    floor = summary.get("residual_floor", 0.0)
+    if summary["converged"] or not floor > 0 or summary["residual"] > NEAR_FLOOR * floor:
+        return None
+    met = _one_digit_up(max(MET_FACTOR * floor, summary["residual"]))
+    return (f"{what}: the tolerance {tolerance:g} is below the round-off floor of this grid's first cells: positions "
+            f"round at ~2.2e-16 of their distance from the origin, {floor:.2g} of the smallest local spacing there, "
+            f"and the residual stalls near that ({summary['residual']:.2g}; more iterations do not help); a tolerance "
+            f"of {met:g} can be met, or a larger first cell lowers the floor")
+
+
+def _one_digit_up(value: float) -> float:
+    """``value`` rounded up to one significant digit (3.2e-8 -> 4e-8)."""
+    scale = 10.0 ** np.floor(np.log10(value))
+    return float(np.ceil(value / scale * (1 - 1e-12)) * scale)
 
 
 def elliptic(grid, *, periodic_i: bool = False, wake_points: int = 0, wall_control: bool | str = True,
@@ -137,7 +187,7 @@ def elliptic(grid, *, periodic_i: bool = False, wake_points: int = 0, wall_contr
     return EllipticResult(StructuredGrid(out["points"], name=name), int(out["iterations"]),
                           int(out["factorizations"]), float(out["residual"]), float(out["initial_residual"]),
                           bool(out["converged"]), float(out["wall_angle_max_deg"]), float(out["first_cell_max_error"]),
-                          bool(out["multigrid"]), int(out["krylov_iterations"]))
+                          bool(out["multigrid"]), int(out["krylov_iterations"]), residual_floor(out["points"]))
 
 
 def _index_pair(value) -> bool:
