@@ -154,9 +154,18 @@ def cmd_airfoil(args) -> int:
 def _refuse_unconverged(report: dict, tolerance: float) -> None:
     """A grid the elliptic solver did not finish is not written as if it were."""
     if report["converged"] is False:
+        from .structured.elliptic import meetable_tolerance
+
+        met = meetable_tolerance({"converged": False, "residual": report["elliptic_residual"],
+                                  "residual_floor": report.get("elliptic_residual_floor")})
+        if met is not None:  # more iterations do not help (see the notes)
+            advice = (f"the tolerance is below this grid's round-off floor ({report['elliptic_residual_floor']:.1e}): "
+                      f"give --tolerance {met:g} or more, or a larger --first-cell")
+        else:
+            advice = "give more --max-iterations or a looser --tolerance"
         raise MeshingError(f"the elliptic solve did not converge: relative residual {report['elliptic_residual']:.2e} "
                            f"after {report['elliptic_iterations']} iterations (tolerance {tolerance:g}); nothing "
-                           "written: give more --max-iterations or a looser --tolerance")
+                           f"written: {advice}")
 
 
 def _write_structured(grid, path: Path, fmt: str) -> None:

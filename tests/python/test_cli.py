@@ -447,3 +447,12 @@ def test_negative_rewriting_follows_the_named_command_only():
     assert parser.parse_args(argv).seed == [[-12.5, 30.0, 4.0]]
     assert _negative_values(parser, ["phantom", "--seed", "-1e3", "-o", "p.nii"])[1] == "--seed=-1e3"
     assert _negative_values(parser, ["airfoil", "--first-cell", "-1e-5"])[1:] == ["--first-cell=-1e-5"]
+
+
+def test_an_elliptic_solve_stalled_at_its_round_off_floor_names_a_tolerance_that_can_be_met(tmp_path, capsys):
+    out = tmp_path / "o.x"
+    assert main(["airfoil", "--naca", "0012", "--topology", "O", "--ni", "176", "--nj", "70", "--first-cell", "1e-9",
+                 "--method", "elliptic", "--max-iterations", "150", "-o", str(out)]) == 2
+    err = capsys.readouterr().err
+    assert "round-off floor" in err and "give --tolerance" in err and "--max-iterations" not in err
+    assert not out.exists()

@@ -77,14 +77,23 @@ MET_FACTOR = 4.0
 def floor_note(summary: dict, tolerance: float, what: str = "elliptic solve") -> str | None:
     """For a solve's summary() that stopped unconverged near its round-off floor: a note that the
     tolerance is below the floor, with a tolerance that can be met; None otherwise."""
-    floor = summary.get("residual_floor", 0.0)
-    if summary["converged"] or not floor > 0 or summary["residual"] > NEAR_FLOOR * floor:
+    met = meetable_tolerance(summary)
+    if met is None:
         return None
-    met = _one_digit_up(max(MET_FACTOR * floor, summary["residual"]))
+    floor = summary["residual_floor"]
     return (f"{what}: the tolerance {tolerance:g} is below the round-off floor of this grid's first cells: positions "
             f"round at ~2.2e-16 of their distance from the origin, {floor:.2g} of the smallest local spacing there, "
             f"and the residual stalls near that ({summary['residual']:.2g}; more iterations do not help); a tolerance "
             f"of {met:g} can be met, or a larger first cell lowers the floor")
+
+
+def meetable_tolerance(summary: dict) -> float | None:
+    """For a solve's summary() (or a report with its keys) that stopped unconverged within
+    NEAR_FLOOR of its round-off floor: a tolerance that can be met; None otherwise."""
+    floor = summary.get("residual_floor") or 0.0
+    if summary["converged"] or not floor > 0 or summary["residual"] > NEAR_FLOOR * floor:
+        return None
+    return _one_digit_up(max(MET_FACTOR * floor, summary["residual"]))
 
 
 def _one_digit_up(value: float) -> float:
