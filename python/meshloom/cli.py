@@ -10,15 +10,50 @@ from pathlib import Path
 from . import __version__
 from ._core import InputError, MeshingError
 
-_FORMATS = {"plot3d-ascii": ".x", "plot3d": ".x", "vts": ".vts", "vtm": ".vtm"}
+# The formats of single grids (example, build) and of the airfoil and cascade commands.
+_FORMATS = ("plot3d-ascii", "plot3d", "vts", "vtm")
+AIRFOIL_FORMATS = ("plot3d-ascii", "plot3d", "vts", "cgns", "su2")
+CASCADE_FORMATS = ("plot3d-ascii", "plot3d", "cgns", "su2")
+# What a file name's ending says: the formats it can hold, the first one the default.
+PLOT3D_ENDINGS = (".x", ".xyz", ".p3d", ".g")
+ENDING_FORMATS = {".cgns": ("cgns",), ".su2": ("su2",), ".vts": ("vts",), ".vtm": ("vtm",),
+                  **{ending: ("plot3d-ascii", "plot3d") for ending in PLOT3D_ENDINGS}}
+
+
+def _format_help(formats: tuple[str, ...]) -> str:
+    """--format's default, as the help says it: each ending of ``formats`` and its format."""
+    named = [f"{ending} {says[0]}" for ending, says in ENDING_FORMATS.items()
+             if says[0] in formats and ending not in PLOT3D_ENDINGS]
+    return (f"from the file name, {', '.join(named)}, {'/'.join(PLOT3D_ENDINGS)} (and any other ending) "
+            "plot3d-ascii; a --format that contradicts a known ending is an error")
+
+
+def output_format(path, fmt: str | None, formats: tuple[str, ...]) -> str:
+    """The format to write ``path`` in: ``fmt`` (--format) if given, else the one its ending says
+    (plot3d-ascii for the Plot3D endings and for endings no format claims). InputError for a
+    format not in ``formats``, for an ending whose format is not in ``formats`` and for a ``fmt``
+    that contradicts a known ending (``-o grid.cgns --format plot3d``)."""
+    path = Path(path)
+    ending = path.suffix.lower()
+    says = ENDING_FORMATS.get(ending)
+    if fmt is None:
+        fmt = says[0] if says else "plot3d-ascii"
+        if fmt not in formats:
+            raise InputError(f"cannot write {path.name}: {ending} is {fmt}, which this command does not write "
+                             f"(its formats: {', '.join(formats)})")
+        return fmt
+    if fmt not in formats:
+        raise InputError(f"unknown format '{fmt}' (one of {', '.join(formats)})")
+    if says and fmt not in says:
+        raise InputError(f"--format {fmt} contradicts the file name {path.name}: {ending} is "
+                         f"{' or '.join(says)}; give a matching ending or leave --format out")
+    return fmt
 
 
 def _write(grids, path: Path, fmt: str | None) -> Path:
     from . import io
 
-    fmt = fmt or ("vts" if path.suffix == ".vts" else "vtm" if path.suffix == ".vtm" else "plot3d-ascii")
-    if fmt not in _FORMATS:
-        raise InputError(f"unknown format '{fmt}' (one of {', '.join(_FORMATS)})")
+    fmt = output_format(path, fmt, _FORMATS)
     path.parent.mkdir(parents=True, exist_ok=True)
     if fmt in ("plot3d-ascii", "plot3d"):
         io.write_plot3d(path, grids, ascii=(fmt == "plot3d-ascii"))
@@ -47,10 +82,11 @@ def cmd_build(args) -> int:
     from .structured.plot import plot_grids
 
     job = load_job(args.job)
-    grid = run_job(job)
     out_dir = Path(args.output) if args.output else job.folder
     target = out_dir / job.output.get("file", Path(args.job).with_suffix(".x").name)
-    _write(grid.blocks, target, args.format or job.output.get("format"))
+    fmt = output_format(target, args.format or job.output.get("format"), _FORMATS)  # before the work
+    grid = run_job(job)
+    _write(grid.blocks, target, fmt)
     report = out_dir / (target.stem + "-quality.txt")
     text = _quality_text(grid.blocks, target.name)
     for c in grid.connections:
@@ -89,8 +125,9 @@ def cmd_example(args) -> int:
     from .structured.examples import ALL
     from .structured.plot import plot_grids
 
+    fmt = output_format(args.output, args.format, _FORMATS)  # before the work
     grid = ALL[args.name]()
-    target = _write([grid], Path(args.output), args.format)
+    target = _write([grid], Path(args.output), fmt)
     print(f"wrote {target}: {grid}")
     if args.plot:
         print(f"wrote {plot_grids([grid], args.plot)}")
@@ -102,15 +139,11 @@ def cmd_airfoil(args) -> int:
     from .structured.airfoil_grids import airfoil_grid
     from .structured.plot import plot_grids
 
+    fmt = output_format(args.output, args.format, AIRFOIL_FORMATS)  # before the work
     if bool(args.naca) == bool(args.airfoil):
         raise InputError("give exactly one of --naca CODE or --airfoil FILE.dat")
     foil = af.naca(args.naca, sharp_te=not args.blunt_te) if args.naca else af.read_airfoil(args.airfoil)
-    first = args.first_cell
-    if args.y_plus is not None:
-        if args.reynolds is None:
-            raise InputError("--y-plus needs --reynolds (chord Reynolds number)")
-        first = af.first_cell_height(args.y_plus, args.reynolds)
-        print(f"first cell for y+ = {args.y_plus:g} at Re = {args.reynolds:g}: {first:.3e} chords")
+    first = _first_cell(args, 1e-5)
     for flag, value in (("--interior-control", args.interior_control), ("--tolerance", args.tolerance),
                         ("--max-iterations", args.max_iterations)):
         if value is not None and args.method != "elliptic":
@@ -129,7 +162,7 @@ def cmd_airfoil(args) -> int:
         print(f"note: {note}")
     _refuse_unconverged(report, tolerance)
     out = Path(args.output)
-    _write_structured(result.multiblock(), out, args.format)
+    _write_structured(result.multiblock(), out, fmt)
     blocks = result.multiblock().blocks
     shapes = " + ".join(" x ".join(map(str, b.index_shape)) for b in blocks)
     print(f"wrote {out}: {len(blocks)} block(s), {shapes} points ({args.topology}-grid, {report['method']}, "
@@ -149,6 +182,24 @@ def cmd_airfoil(args) -> int:
         plot_grids(blocks, zoom_path, zoom=(-0.05, 1.1, -0.3, 0.3), title=f"{foil.name}: near the wall")
         print(f"wrote {args.plot} and {zoom_path}")
     return 0
+
+
+def _first_cell(args, default: float) -> float:
+    """The first-cell height in chords: --first-cell, or from --y-plus and --reynolds (chord
+    Reynolds number, flat-plate estimate; printed), else ``default``."""
+    from .structured.airfoil import first_cell_height
+
+    if args.y_plus is None:
+        if args.reynolds is not None:
+            raise InputError("--reynolds goes with --y-plus (the first cell from y+ and the chord Reynolds number)")
+        return default if args.first_cell is None else args.first_cell
+    if args.reynolds is None:
+        raise InputError("--y-plus needs --reynolds (chord Reynolds number)")
+    if args.first_cell is not None:
+        raise InputError("give --first-cell or --y-plus with --reynolds, not both")
+    first = first_cell_height(args.y_plus, args.reynolds)
+    print(f"first cell for y+ = {args.y_plus:g} at Re = {args.reynolds:g}: {first:.3e} chords")
+    return first
 
 
 def _refuse_unconverged(report: dict, tolerance: float) -> None:
@@ -191,11 +242,13 @@ def _periodic_shift_arg(text: str):
 def cmd_cascade(args) -> int:
     from .structured import airfoil as af
     from .structured.cascade import cascade_grid
-    from .structured.plot import plot_grids
+    from .structured.plot import plot_cascade
 
+    fmt = output_format(args.output, args.format, CASCADE_FORMATS)  # before the work
     if bool(args.naca) == bool(args.airfoil):
         raise InputError("give exactly one of --naca CODE or --airfoil FILE.dat")
     foil = af.naca(args.naca, n=1001, sharp_te=not args.blunt_te) if args.naca else af.read_airfoil(args.airfoil)
+    first = _first_cell(args, 1e-3)
     for flag, value in (("--tolerance", args.tolerance), ("--max-iterations", args.max_iterations)):
         if value is not None and args.method != "elliptic":
             raise InputError(f"{flag} applies to --method elliptic")
@@ -203,7 +256,7 @@ def cmd_cascade(args) -> int:
     iterations = 300 if args.max_iterations is None else args.max_iterations
     result = cascade_grid(foil, args.pitch, chord=args.chord, stagger=args.stagger, inlet_angle=args.inlet_angle,
                           outlet_angle=args.outlet_angle, ni=args.ni, nj=args.nj, blade_points=args.blade_points,
-                          first_cell=args.first_cell, upstream=args.upstream, downstream=args.downstream,
+                          first_cell=first, upstream=args.upstream, downstream=args.downstream,
                           orthogonal=not args.linear, topology=args.topology, o_thickness=args.o_thickness,
                           periodic_shift=_periodic_shift_arg(args.periodic_shift), method=args.method,
                           tolerance=tolerance, max_iterations=iterations, progress=True)
@@ -212,7 +265,7 @@ def cmd_cascade(args) -> int:
         print(f"note: {note}")
     _refuse_unconverged(report, tolerance)
     out = Path(args.output)
-    _write_structured(result.multiblock, out, args.format)
+    _write_structured(result.multiblock, out, fmt)
     print(f"wrote {out}: {len(result.multiblock.blocks)} block(s) ({result.topology}-grid, {result.method}, "
           f"stagger {result.stagger:.4g} deg, pitch {args.pitch:g} chords, {report['seconds'] * 1e3:.0f} ms)")
     keys = ("folded_cells", "max_skew_deg", "max_normal_growth", "max_tangential_growth",
@@ -226,9 +279,9 @@ def cmd_cascade(args) -> int:
     report_path.write_text(json.dumps(report, indent=2) + "\n")
     print(f"wrote {report_path}")
     if args.plot:
-        plot_grids(result.passages(3), args.plot,
-                   title=f"{foil.name or 'blade'} cascade: {result.topology}-grid, three passages")
-        print(f"wrote {args.plot}")
+        picture, wall = plot_cascade(result, args.plot,
+                                     title=f"{foil.name or 'blade'} cascade: {result.topology}-grid, three passages")
+        print(f"wrote {picture} and {wall}")
     return 0
 
 
@@ -254,6 +307,13 @@ def _seeds(args) -> tuple[list, str]:
     if args.seed is None and args.seed_voxel is None:
         raise InputError("give a seed: --seed X Y Z (mm) or --seed-voxel I J K")
     return (args.seed, "physical") if args.seed is not None else (args.seed_voxel, "voxel")
+
+
+def _add_y_plus_arguments(p) -> None:
+    p.add_argument("--y-plus", type=float,
+                   help="target y+ of the first cell: its height from a turbulent flat-plate estimate at the chord "
+                        "Reynolds number (needs --reynolds; instead of --first-cell)")
+    p.add_argument("--reynolds", type=float, help="chord Reynolds number, for --y-plus")
 
 
 def _add_seed_arguments(p) -> None:
@@ -410,7 +470,8 @@ def build_parser() -> argparse.ArgumentParser:
                                    "connections, write the grid, a quality report and optionally a PNG.")
     p.add_argument("job", help="job file (.toml)")
     p.add_argument("-o", "--output", help="output folder (default: the job file's folder)")
-    p.add_argument("--format", choices=sorted(_FORMATS), help="grid file format (default: from the job or extension)")
+    p.add_argument("--format", choices=sorted(_FORMATS),
+                   help=f"grid file format (default: the job's [output] format, else {_format_help(_FORMATS)})")
     p.add_argument("--plot", help="also write a PNG of the grid and its quality to this path")
     p.set_defaults(func=cmd_build)
 
@@ -436,7 +497,8 @@ def build_parser() -> argparse.ArgumentParser:
                        description="Build an example grid (lectures 3.1-3.4: TFI, algebraic maps, successive layers, 3-D hyperbolic marching, 2-D and 3-D elliptic smoothing) and write it.")
     p.add_argument("name", choices=sorted(ALL))
     p.add_argument("-o", "--output", required=True, help="grid file to write (.x, .vts, .vtm)")
-    p.add_argument("--format", choices=sorted(_FORMATS))
+    p.add_argument("--format", choices=sorted(_FORMATS),
+                   help=f"grid file format (default: {_format_help(_FORMATS)})")
     p.add_argument("--plot", help="also write a PNG to this path")
     p.set_defaults(func=cmd_example)
 
@@ -453,9 +515,8 @@ def build_parser() -> argparse.ArgumentParser:
                         "meeting on the cuts ahead of and behind the airfoil (sharp trailing edges)")
     p.add_argument("--ni", type=int, default=350, help="points around the airfoil (and along the wake for C) [350]")
     p.add_argument("--nj", type=int, help="points from the wall to the farfield [100; set by --max-growth]")
-    p.add_argument("--first-cell", type=float, default=1e-5, help="first-cell height at the wall, chords [1e-5]")
-    p.add_argument("--y-plus", type=float, help="target y+ of the first cell (needs --reynolds; overrides --first-cell)")
-    p.add_argument("--reynolds", type=float, help="chord Reynolds number, for --y-plus")
+    p.add_argument("--first-cell", type=float, help="first-cell height at the wall, chords [1e-5]")
+    _add_y_plus_arguments(p)
     p.add_argument("--farfield", type=float, default=15.0, help="distance of the outer boundary, chords [15]")
     p.add_argument("--max-growth", type=float,
                    help="largest ratio of consecutive wall-normal spacings, e.g. 1.15: sets nj (instead of --nj) "
@@ -473,10 +534,13 @@ def build_parser() -> argparse.ArgumentParser:
                    help="elliptic method: relative residual to converge to; an unconverged grid is not written "
                         "[1e-8]")
     p.add_argument("--max-iterations", type=int, help="elliptic method: most iterations of the solve [200]")
-    p.add_argument("-o", "--output", required=True, help="grid file to write")
-    p.add_argument("--format", default="plot3d-ascii", choices=["plot3d-ascii", "plot3d", "vts", "cgns", "su2"],
-                   help="grid file format [plot3d-ascii]")
-    p.add_argument("--plot", help="also write a PNG of the grid and its quality (and a near-wall zoom)")
+    p.add_argument("-o", "--output", required=True,
+                   help="grid file to write; its ending sets the format unless --format is given")
+    p.add_argument("--format", choices=AIRFOIL_FORMATS,
+                   help=f"grid file format; cgns and su2 carry the cuts and the boundary conditions "
+                        f"(default: {_format_help(AIRFOIL_FORMATS)})")
+    p.add_argument("--plot", help="also write a PNG of the grid and its quality, and a near-wall zoom "
+                                  "(NAME-wall.png beside it)")
     p.set_defaults(func=cmd_airfoil)
 
     p = sub.add_parser("cascade", help="H-, O- or C-type grid through a blade-cascade passage",
@@ -514,7 +578,8 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--blade-points", type=int, help="of the ni points, those on the suction side of blade 0 "
                                                          "(the H passage's pressure side gets M2 - M1 more with a "
                                                          "periodic shift M1,M2, auto's included) [ni / 2]")
-    p.add_argument("--first-cell", type=float, default=1e-3, help="first-cell height at the blade walls, chords [1e-3]")
+    p.add_argument("--first-cell", type=float, help="first-cell height at the blade walls, chords [1e-3]")
+    _add_y_plus_arguments(p)
     p.add_argument("--topology", default="H", choices=["H", "O", "C"],
                    help="H: one block between the blades (default); O: an O block around the blade (lines leave "
                         "the wall orthogonally) inside an H block of the passage; C: a C block around the blade "
@@ -542,11 +607,13 @@ def build_parser() -> argparse.ArgumentParser:
                         "only where the worst passage cell is no worse than with none; none: i <-> i (axial inlet "
                         "and outlet, axial matching); M: both extensions; M1,M2: upstream, downstream (O and C "
                         "topologies: M2 - M1 even) [auto]")
-    p.add_argument("-o", "--output", required=True, help="grid file to write")
-    p.add_argument("--format", default="plot3d-ascii", choices=["plot3d-ascii", "plot3d", "cgns", "su2"],
+    p.add_argument("-o", "--output", required=True,
+                   help="grid file to write; its ending sets the format unless --format is given")
+    p.add_argument("--format", choices=CASCADE_FORMATS,
                    help="grid file format; cgns and su2 carry the boundary conditions (and cgns the periodic "
-                        "connections) [plot3d-ascii]")
-    p.add_argument("--plot", help="also write a PNG of three passages and their quality")
+                        f"connections) (default: {_format_help(CASCADE_FORMATS)})")
+    p.add_argument("--plot", help="also write a PNG of three passages and their quality, and a zoom on the middle "
+                                  "blade's leading edge with its wall cells (NAME-wall.png beside it)")
     p.set_defaults(func=cmd_cascade)
 
     p = sub.add_parser("phantom", help="vascular phantom image with its exact geometry",

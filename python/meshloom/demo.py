@@ -1,6 +1,8 @@
-"""``make demo`` / ``meshloom demo``: every structured example of lectures 3.1-3.2 plus a
-multi-block job, the airfoil and cascade grids, and the vessel phantoms taken from image to
-surface, written with quality or topology reports and pictures into one folder."""
+"""``make demo`` / ``meshloom demo``: every structured example of lectures 3.1-3.4 plus a
+multi-block job, lecture 3.4's Dirichlet against periodic cut, the airfoil grids (one read from a
+Selig file, its first cell from y+) and cascade grids, lecture 3.3's successive layers, and the
+vessel phantoms taken from image to surface, written with quality or topology reports and
+pictures into one folder."""
 from __future__ import annotations
 
 import time
@@ -42,6 +44,99 @@ def _cases():
 # Close-ups of the first cells (1.04e-5 chord) of the NACA 0012 C-grids: (xmin, xmax, ymin, ymax).
 BOUNDARY_LAYER_ZOOMS = {name: {"le": (-0.004, 0.002, -0.003, 0.003), "te": (0.996, 1.004, -0.003, 0.003)}
                         for name in ("naca0012-C", "naca0012-C-elliptic")}
+# The first cell of the airfoil read from a Selig file: from y+ and the chord Reynolds number.
+Y_PLUS, REYNOLDS = 1.0, 6e6
+# The successive-layer cases (lecture 3.3) and their near-wall views.
+LAYER_ZOOMS = {"layers-ellipse": (0.7, 1.15, -0.2, 0.2), "layers-ellipse-eps0.25-undamped": (0.7, 1.15, -0.2, 0.2),
+               "layers-ellipse-eps0": (0.7, 1.15, -0.2, 0.2), "layers-ellipse-eps1": (0.7, 1.15, -0.2, 0.2),
+               "layers-corner": (-0.6, 0.6, -0.6, 0.6), "layers-cavity-corner": (-0.05, 0.3, -0.05, 0.3),
+               "layers-naca0012": (-0.1, 0.3, -0.15, 0.15)}
+
+
+def _write_example(folder: Path, name: str, grids: list, what: str, zoom=None, zoom_name: str = "wall",
+                   zoom_title: str = "near the wall") -> tuple:
+    """A lecture example's files: NAME.x (Plot3D ASCII), NAME.vts (quality as cell data) or
+    NAME.vtm, NAME-quality.txt, NAME.png and, with ``zoom``, NAME-ZOOM_NAME.png. Returns its row of
+    the summary table (seconds left 0 for the caller)."""
+    io.write_plot3d(folder / f"{name}.x", grids, ascii=True)
+    if len(grids) == 1:
+        io.write_vts(folder / f"{name}.vts", grids[0], cell_data=grid_quality(grids[0]).fields)
+    else:
+        io.write_vtm(folder / f"{name}.vtm", grids)
+    lines = [f"# {name}: {what}"]
+    folded = 0
+    worst = 0.0
+    for g in grids:
+        q = grid_quality(g)
+        folded += q.folded
+        worst = max(worst, float(np.nanmax(q.fields["max_angle_deviation_deg"])))
+        lines.append(f"\n## block '{g.name}' ({' x '.join(map(str, g.index_shape))} points)\n{q.format_table()}")
+    if len(grids) > 1:
+        mb = MultiBlockGrid(grids, find_connections(grids))
+        lines += [f"\n{c.describe(grids)}: max gap {mb.mismatch(c):.3g}" for c in mb.connections]
+    (folder / f"{name}-quality.txt").write_text("\n".join(lines) + "\n")
+    plot_grids(grids, folder / f"{name}.png", title=f"{name}: {what}")
+    if zoom:
+        plot_grids(grids, folder / f"{name}-{zoom_name}.png", zoom=zoom, max_lines=1000,
+                   title=f"{name}: {zoom_title}")
+    return name, sum(g.num_points for g in grids), folded, worst, 0.0, what
+
+
+def cut_kink(points: np.ndarray) -> tuple[float, float]:
+    """An O-grid's (columns 0 and ni - 1 the same points, the branch cut) largest turning angle
+    (deg) of its i-lines where they cross the cut, and their median turn elsewhere, over the
+    interior j-lines: lecture 3.4's kink of a Dirichlet cut is the first well above the second."""
+    core = np.asarray(points, dtype=float)[:-1]
+    before, after = core - np.roll(core, 1, axis=0), np.roll(core, -1, axis=0) - core
+    cross = before[..., 0] * after[..., 1] - before[..., 1] * after[..., 0]
+    turn = np.degrees(np.abs(np.arctan2(cross, np.einsum("ijk,ijk->ij", before, after))))[:, 1:-1]
+    return float(turn[0].max()), float(np.median(turn[1:]))
+
+
+def _cut_cases(folder: Path) -> tuple[list[tuple], dict]:
+    """Lecture 3.4: an annulus O-grid whose branch cut is bent (its interior points turned by up
+    to 0.05 rad, half a cell), solved by plain Winslow with the cut held (Dirichlet: the lines
+    kink where they cross it) and as a periodic condition (the cut points move: the lines cross
+    smoothly). Returns the rows and, per case, (kink at the cut, median turn elsewhere) in deg."""
+    import json
+
+    from .structured import StructuredGrid
+    from .structured.elliptic import elliptic
+
+    initial = examples.annulus(65, 21, 1.0, 3.0).points.copy()
+    s = np.linspace(0.0, 1.0, initial.shape[1])
+    turn = 0.2 * s * (1 - s)  # rad, zero on both circles: at most half a cell (2 pi / 64)
+    c, n = np.cos(turn), np.sin(turn)
+    x, y = initial[0, :, 0].copy(), initial[0, :, 1].copy()
+    initial[0] = initial[-1] = np.stack([c * x - n * y, n * x + c * y], axis=-1)
+    rows, kinks = [], {}
+    for name, periodic in (("annulus-cut-dirichlet", False), ("annulus-cut-periodic", True)):
+        start = time.perf_counter()
+        result = elliptic(initial, periodic_i=True, wall_control=False, interior_control=False, periodic_cut=periodic)
+        grid = StructuredGrid(result.grid.points, name=name)
+        kink, typical = cut_kink(grid.points)
+        kinks[name] = kink, typical
+        what = (f"lecture 3.4, plain Winslow on an annulus with a bent branch cut, the cut "
+                f"{'solved as a periodic condition' if periodic else 'held (Dirichlet)'}: lines turn {kink:.2f} deg "
+                f"crossing it, {typical:.2f} deg elsewhere")
+        row = _write_example(folder, name, [grid], what, zoom=(0.7, 3.2, -1.0, 1.0), zoom_name="cut",
+                             zoom_title=f"the cut, lines turning {kink:.2f} deg across it")
+        report = {"periodic_cut": periodic, "kink_at_cut_deg": kink, "median_turn_elsewhere_deg": typical,
+                  **result.summary()}
+        (folder / f"{name}-report.json").write_text(json.dumps(report, indent=2) + "\n")
+        rows.append(row[:4] + (time.perf_counter() - start, what))
+        print(f"  {name:20s} {row[1]:>9,} points  {row[2]} folded  lines turn {kink:.2f} deg across the cut, "
+              f"{typical:.2f} deg elsewhere")
+    return rows, kinks
+
+
+def _selig_section(folder: Path):
+    """NACA 23012 (a five-digit section) written as a Selig file in the demo folder and read back."""
+    from .io import write_airfoil
+    from .structured import naca, read_airfoil
+
+    write_airfoil(folder / "naca23012.dat", naca("23012", n=161))
+    return read_airfoil(folder / "naca23012.dat")
 
 
 def _cfd_cases(folder: Path) -> list[tuple]:
@@ -50,10 +145,13 @@ def _cfd_cases(folder: Path) -> list[tuple]:
     import json
 
     from .structured import layer_examples, naca
+    from .structured.airfoil import first_cell_height
     from .structured.airfoil_grids import airfoil_grid
     from .structured.cascade import cascade_grid
+    from .structured.plot import plot_cascade
 
     rows = []
+    y_plus_cell = first_cell_height(Y_PLUS, REYNOLDS)
     cases = [
         ("naca0012-C", lambda: airfoil_grid(naca("0012"), "C", ni=350, nj=100, first_cell=1.04e-5, farfield=15.0),
          "NACA 0012 C-grid 350 x 100, hyperbolic, first cell 1.04e-5, farfield 15", (-0.05, 1.15, -0.3, 0.3)),
@@ -73,8 +171,19 @@ def _cfd_cases(folder: Path) -> list[tuple]:
         ("naca0012-O", lambda: airfoil_grid(naca("0012"), "O", ni=350, nj=100, first_cell=1.04e-5, farfield=15.0),
          "NACA 0012 O-grid 350 x 100 around the sharp trailing edge (marched as a convex corner)",
          (0.9, 1.1, -0.08, 0.08)),
+        ("naca0012-O-elliptic", lambda: airfoil_grid(naca("0012"), "O", ni=350, nj=100, first_cell=1.04e-5,
+                                                     farfield=15.0, method="elliptic"),
+         "NACA 0012 O-grid 350 x 100, elliptic (Winslow with wall control), converged to 1e-8",
+         (0.9, 1.1, -0.08, 0.08)),
         ("naca2412-H", lambda: airfoil_grid(naca("2412"), "H", ni=201, nj=61, first_cell=1e-4, farfield=12.0),
          "NACA 2412 H-grid: upper and lower blocks on two cuts", (-0.05, 1.1, -0.3, 0.3)),
+        ("naca2412-H-elliptic", lambda: airfoil_grid(naca("2412"), "H", ni=201, nj=61, first_cell=1e-4,
+                                                     farfield=12.0, method="elliptic"),
+         "NACA 2412 H-grid, both blocks solved by the elliptic equations with wall control", (-0.05, 1.1, -0.3, 0.3)),
+        ("naca23012-dat", lambda: airfoil_grid(_selig_section(folder), "C", ni=257, nj=80, first_cell=y_plus_cell,
+                                               farfield=15.0),
+         f"NACA 23012 (five digits) read from the Selig file naca23012.dat, C-grid 257 x 80, hyperbolic, first "
+         f"cell {y_plus_cell:.3g} from y+ = {Y_PLUS:g} at Re = {REYNOLDS:g}", (-0.05, 1.15, -0.3, 0.3)),
     ]
     for name, build, what, zoom in cases:
         start = time.perf_counter()
@@ -94,44 +203,39 @@ def _cfd_cases(folder: Path) -> list[tuple]:
             io.write_su2(folder / f"{name}.su2", result.multiblock())
         rows.append((name, sum(b.num_points for b in blocks), report["folded_cells"], report["max_skew_deg"],
                      time.perf_counter() - start, what))
-    start = time.perf_counter()
-    staggered = cascade_grid("6412", 0.8, stagger=30.0, topology="H", ni=161, nj=49, first_cell=1e-3)
-    io.write_plot3d(folder / "cascade-6412-stagger30.x", staggered.multiblock.blocks, ascii=False)
-    io.write_cgns(folder / "cascade-6412-stagger30.cgns", staggered.multiblock)
-    plot_grids(staggered.passages(3), folder / "cascade-6412-stagger30.png",
-               title="NACA 6412 cascade given by pitch 0.8 and stagger 30 deg, H-type (3 passages)")
-    rows.append(("cascade-6412-stagger30", sum(b.num_points for b in staggered.multiblock.blocks),
-                 staggered.report()["folded_cells"], staggered.report()["max_skew_deg"], time.perf_counter() - start,
-                 "H-type passage grid from pitch and stagger"))
-    for topology, blunt, shift, method, what in (
-            ("H", False, "auto", "algebraic",
+    flow = dict(inlet_angle=45.0, outlet_angle=15.0)
+    blunt = naca("6412", n=1001, sharp_te=False)
+    for name, blade, options, what in (
+            ("cascade-6412", "6412", dict(flow),
              "H-type passage grid, periodic lines matched point for point with index offsets"),
-            ("H", False, "auto", "elliptic", "the H-type passage solved by the elliptic equations: lines orthogonal "
-             "to both blades with the first cell"),
-            ("H", False, "none", "algebraic",
+            ("cascade-6412-elliptic", "6412", dict(flow, method="elliptic"),
+             "the H-type passage solved by the elliptic equations: lines orthogonal to both blades with the first cell"),
+            ("cascade-6412-axial", "6412", dict(flow, periodic_shift="none"),
              "H-type passage grid, axial matching (point i with point i): skewed extensions"),
-            ("O", False, "auto", "algebraic", "O block around the blade inside an H passage block"),
-            ("C", False, "auto", "algebraic", "C block around the blade and its wake inside an H passage block"),
-            ("C", True, "auto", "algebraic", "blunt blade: C block, base block behind the trailing edge, H block"),
-            ("O", True, "auto", "algebraic", "blunt blade: O block closing around the base inside an H block")):
+            ("cascade-6412-O", "6412", dict(flow, topology="O"), "O block around the blade inside an H passage block"),
+            ("cascade-6412-C", "6412", dict(flow, topology="C"),
+             "C block around the blade and its wake inside an H passage block"),
+            ("cascade-6412-blunt-C", blunt, dict(flow, topology="C"),
+             "blunt blade: C block, base block behind the trailing edge, H block"),
+            ("cascade-6412-blunt-O", blunt, dict(flow, topology="O"),
+             "blunt blade: O block closing around the base inside an H block"),
+            ("cascade-6412-stagger30", "6412", dict(stagger=30.0), "H-type passage grid from pitch and stagger")):
         start = time.perf_counter()
-        name = ("cascade-6412" + ("-blunt" if blunt else "") + ("" if topology == "H" else f"-{topology}")
-                + ("-axial" if shift == "none" else "") + ("-elliptic" if method == "elliptic" else ""))
-        blade = naca("6412", n=1001, sharp_te=False) if blunt else "6412"
-        cascade = cascade_grid(blade, 0.8, inlet_angle=45.0, outlet_angle=15.0, topology=topology, ni=161, nj=49,
-                               first_cell=1e-3, periodic_shift=shift, method=method)
+        cascade = cascade_grid(blade, 0.8, ni=161, nj=49, first_cell=1e-3, **options)
         blocks = cascade.multiblock.blocks
         io.write_plot3d(folder / f"{name}.x", blocks, ascii=False)
         io.write_cgns(folder / f"{name}.cgns", cascade.multiblock)
         creport = cascade.report()
         (folder / f"{name}-report.json").write_text(json.dumps(creport, indent=2, default=float) + "\n")
-        plot_grids(cascade.passages(3), folder / f"{name}.png",
-                   title=f"NACA 6412{' blunt' if blunt else ''} cascade, {topology}-type, pitch 0.8, inlet 45 deg, "
-                         "outlet 15 deg (3 passages)")
-        if topology == "H" and shift == "auto":  # where the algebraic lines leave the blades off the normal
+        angles = (f"stagger {cascade.stagger:g} deg" if "stagger" in options else
+                  f"inlet {cascade.inlet_angle:g} deg, outlet {cascade.outlet_angle:g} deg")
+        plot_cascade(cascade, folder / f"{name}.png",
+                     title=f"NACA 6412{' blunt' if blade is blunt else ''} cascade, {cascade.topology}-type"
+                           f"{', elliptic' if cascade.method == 'elliptic' else ''}, pitch 0.8, {angles} (3 passages)")
+        if name in ("cascade-6412", "cascade-6412-elliptic"):  # where the algebraic lines leave the blades off the normal
             plot_grids(cascade.passages(2), folder / f"{name}-le.png", zoom=(-0.02, 0.04, 0.775, 0.835),
-                       max_lines=1000, title=f"NACA 6412 cascade, H-type, {method}: the pressure side at blade 1's "
-                                             "leading edge")
+                       max_lines=1000, title=f"NACA 6412 cascade, H-type, {cascade.method}: the pressure side at "
+                                             "blade 1's leading edge")
         rows.append((name, sum(b.num_points for b in blocks), creport["folded_cells"], creport["max_skew_deg"],
                      time.perf_counter() - start, what))
     # 3-D elliptic wall control, sliding faces, held and mixed walls: sections before and after.
@@ -149,23 +253,22 @@ def _cfd_cases(folder: Path) -> list[tuple]:
         start = time.perf_counter()
         draw(folder / picture)
         print(f"  {picture}: {what} ({time.perf_counter() - start:.1f} s)")
-    # Lecture 3.3: successive layers, the lecture's own cases.
+    # Lecture 3.3: successive layers, the lecture's own cases, written as the lecture examples are
+    # (closed grids with their seam line repeated, as ``meshloom example layers-...`` writes them).
+    layers = layer_examples.EXAMPLES
     for name, build, what in [
-        ("layers-ellipse", lambda: layer_examples.ellipse(0.25, 5), "ellipse 2 x 0.2, Delta 0.1, N 10, s -5, eps 0.25, damped"),
-        ("layers-ellipse-eps0.25-undamped", lambda: layer_examples.ellipse(0.25, 0), "the same without damping (Fig. 3.3.4)"),
-        ("layers-ellipse-eps0", lambda: layer_examples.ellipse(0.0, 5), "the ellipse with eps 0, damped"),
-        ("layers-ellipse-eps1", lambda: layer_examples.ellipse(1.0, 5), "the ellipse with eps 1, damped"),
-        ("layers-corner", layer_examples.corner_exterior, "outside a 90-degree corner, Delta 1, N 20, s -1, eps 0.5"),
-        ("layers-cavity-corner", layer_examples.cavity_corner, "inside a cavity's corner, h varied linearly near it"),
-        ("layers-naca0012", layer_examples.naca0012, "NACA 0012 by successive layers"),
+        ("layers-ellipse", layers["layers-ellipse-eps0.25"], "ellipse 2 x 0.2, Delta 0.1, N 10, s -5, eps 0.25, damped"),
+        ("layers-ellipse-eps0.25-undamped", layers["layers-ellipse-eps0.25-undamped"],
+         "the same without damping (Fig. 3.3.4)"),
+        ("layers-ellipse-eps0", layers["layers-ellipse-eps0"], "the ellipse with eps 0, damped"),
+        ("layers-ellipse-eps1", layers["layers-ellipse-eps1"], "the ellipse with eps 1, damped"),
+        ("layers-corner", layers["layers-corner-exterior"], "outside a 90-degree corner, Delta 1, N 20, s -1, eps 0.5"),
+        ("layers-cavity-corner", layers["layers-cavity-corner"], "inside a cavity's corner, h varied linearly near it"),
+        ("layers-naca0012", layers["layers-naca0012"], "NACA 0012 by successive layers"),
     ]:
         start = time.perf_counter()
-        grid = build()
-        q = grid_quality(grid)
-        io.write_plot3d(folder / f"{name}.x", [grid], ascii=True)
-        plot_grids([grid], folder / f"{name}.png", title=f"{name}: {what}")
-        rows.append((name, grid.num_points, q.folded, float(np.nanmax(q.fields["max_angle_deviation_deg"])),
-                     time.perf_counter() - start, what))
+        row = _write_example(folder, name, [build()], what, zoom=LAYER_ZOOMS[name])
+        rows.append(row[:4] + (time.perf_counter() - start, what))
     for row in rows:
         print(f"  {row[0]:20s} {row[1]:>9,} points  {row[2]} folded  max angle deviation {row[3]:6.2f} deg")
     return rows
@@ -216,37 +319,34 @@ def run_demo(folder: Path) -> Path:
     cases.append(("channel", job.blocks, "two-block job file (data/jobs/channel.toml), orthogonal bump wall"))
     for name, grids, what in cases:
         start = time.perf_counter()
-        io.write_plot3d(folder / f"{name}.x", grids, ascii=True)
-        if len(grids) == 1:
-            io.write_vts(folder / f"{name}.vts", grids[0], cell_data=grid_quality(grids[0]).fields)
-        else:
-            io.write_vtm(folder / f"{name}.vtm", grids)
-        lines = [f"# {name}: {what}"]
-        folded = 0
-        worst = 0.0
-        for g in grids:
-            q = grid_quality(g)
-            folded += q.folded
-            worst = max(worst, float(np.nanmax(q.fields["max_angle_deviation_deg"])))
-            lines.append(f"\n## block '{g.name}' ({' x '.join(map(str, g.index_shape))} points)\n{q.format_table()}")
-        if len(grids) > 1:
-            mb = MultiBlockGrid(grids, find_connections(grids))
-            lines += [f"\n{c.describe(grids)}: max gap {mb.mismatch(c):.3g}" for c in mb.connections]
-        (folder / f"{name}-quality.txt").write_text("\n".join(lines) + "\n")
         zoom = (0.8, 1.3, -0.1, 0.4) if name == "annulus" else None
-        plot_grids(grids, folder / f"{name}.png", title=f"{name}: {what}")
-        if zoom:
-            plot_grids(grids, folder / f"{name}-wall.png", zoom=zoom, title=f"{name}: near the inner wall")
-        rows.append((name, sum(g.num_points for g in grids), folded, worst, time.perf_counter() - start, what))
-        print(f"  {name:20s} {rows[-1][1]:>9,} points  {folded} folded  max angle deviation {worst:6.2f} deg")
+        row = _write_example(folder, name, grids, what, zoom=zoom, zoom_title="near the inner wall")
+        rows.append(row[:4] + (time.perf_counter() - start, what))
+        print(f"  {name:20s} {row[1]:>9,} points  {row[2]} folded  max angle deviation {row[3]:6.2f} deg")
+    cut_rows, kinks = _cut_cases(folder)
+    rows += cut_rows
     rows += _cfd_cases(folder)
     summary = ["# meshloom demo", "", "| case | points | folded cells | max corner-angle deviation [deg] | seconds | what |",
                "|---|---:|---:|---:|---:|---|"]
     summary += [f"| {n} | {p:,} | {f} | {w:.2f} | {t:.2f} | {d} |" for n, p, f, w, t, d in rows]
-    summary += ["", "Lecture examples: NAME.x (Plot3D ASCII), NAME.vts/.vtm (VTK, quality as cell data), "
-                "NAME-quality.txt and NAME.png. Airfoil and cascade grids: NAME.x (Plot3D, unformatted), "
-                "NAME.cgns (cuts, periodic connections and named boundaries), NAME-report.json (folds, skew, growth, "
-                "wall orthogonality, first cell and farfield achieved) and NAME.png / NAME-wall.png."]
+    from .structured.airfoil import first_cell_height
+
+    (kink_d, typical_d), (kink_p, typical_p) = kinks["annulus-cut-dirichlet"], kinks["annulus-cut-periodic"]
+    summary += ["", "Lecture examples, annulus-cut-* and the successive-layer cases (layers-*): NAME.x (Plot3D ASCII), "
+                "NAME.vts/.vtm (VTK, quality as cell data), NAME-quality.txt and NAME.png; annulus and layers-* also "
+                "NAME-wall.png near the wall. Airfoil and cascade grids (naca*, cascade-*): NAME.x (Plot3D, "
+                "unformatted), NAME.cgns (cuts, periodic connections and named boundaries), NAME-report.json (folds, "
+                "skew, growth, wall orthogonality, first cell and farfield achieved), NAME.png and NAME-wall.png "
+                "(cascades: three passages, and the wall cells at the middle blade's leading edge).",
+                "", f"naca23012-dat: the five-digit NACA 23012 written as a Selig file (naca23012.dat) and read back "
+                f"(read_airfoil); its first cell, {first_cell_height(Y_PLUS, REYNOLDS):.3g} chords, is "
+                f"first_cell_height({Y_PLUS:g}, {REYNOLDS:g}): y+ = {Y_PLUS:g} at a chord Reynolds number of "
+                f"{REYNOLDS:g} (turbulent flat-plate skin friction).",
+                "", f"Lecture 3.4, Dirichlet against periodic cut (annulus-cut-dirichlet.png, annulus-cut-periodic.png "
+                f"and their -cut.png close-ups, figures in NAME-report.json): plain Winslow on an annulus O-grid whose "
+                f"branch cut is bent; with the cut held (Dirichlet) the grid lines turn {kink_d:.2f} deg where they "
+                f"cross it ({typical_d:.2f} deg elsewhere), solved as a periodic condition {kink_p:.2f} deg "
+                f"({typical_p:.2f} deg elsewhere): the kink is gone."]
     vessels = _vessel_cases(folder)
     summary += ["", "| vessel case | triangles | genus | RMS distance to the exact surface [voxel] | loops cut | seconds "
                 "| what |", "|---|---:|---:|---:|---:|---:|---|"]

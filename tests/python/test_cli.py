@@ -84,20 +84,58 @@ def test_quality_of_a_truncated_file_is_an_error(tmp_path, capsys):
 def test_demo_writes_every_case(tmp_path):
     assert main(["demo", "-o", str(tmp_path)]) == 0
     summary = (tmp_path / "summary.md").read_text()
+    airfoils = ("naca0012-C", "naca0012-C-elliptic", "naca0012-C-layers", "naca4415-O", "naca0012-blunt-C",
+                "naca0012-O", "naca0012-O-elliptic", "naca2412-H", "naca2412-H-elliptic", "naca23012-dat")
+    cascades = ("cascade-6412", "cascade-6412-elliptic", "cascade-6412-axial", "cascade-6412-O", "cascade-6412-C",
+                "cascade-6412-blunt-C", "cascade-6412-blunt-O", "cascade-6412-stagger30")
+    layers = ("layers-ellipse", "layers-ellipse-eps0.25-undamped", "layers-ellipse-eps0", "layers-ellipse-eps1",
+              "layers-corner", "layers-cavity-corner", "layers-naca0012")
+    cuts = ("annulus-cut-dirichlet", "annulus-cut-periodic")
     grids = ("two-ellipses", "triangle", "annulus", "pseudo-rectangular", "curved-box", "sphere", "sphere-band",
              "ogive-body", "wing", "elliptic-cube", "elliptic-cylinder", "elliptic-sphere", "elliptic-annulus-2d",
-             "elliptic-annulus-3d",
-             "channel", "naca0012-C", "naca0012-C-elliptic", "naca0012-C-layers", "naca4415-O", "naca0012-blunt-C",
-             "naca0012-O", "naca2412-H", "cascade-6412", "cascade-6412-elliptic", "cascade-6412-axial", "cascade-6412-O",
-             "cascade-6412-C",
-             "cascade-6412-blunt-C", "cascade-6412-blunt-O", "cascade-6412-stagger30", "layers-ellipse",
-             "layers-ellipse-eps0.25-undamped", "layers-ellipse-eps0", "layers-ellipse-eps1", "layers-corner",
-             "layers-cavity-corner",
-             "layers-naca0012")
+             "elliptic-annulus-3d", "channel", *cuts, *airfoils, *cascades, *layers)
     for case in grids:
         assert f"| {case} |" in summary
         assert (tmp_path / f"{case}.png").read_bytes()[:8] == PNG
         assert (tmp_path / f"{case}.x").exists()
+    # What the summary (and the README) says each kind of case writes.
+    for case in airfoils + cascades:
+        report = json.loads((tmp_path / f"{case}-report.json").read_text())
+        assert report["folded_cells"] == 0, case
+        assert (tmp_path / f"{case}-wall.png").read_bytes()[:8] == PNG
+        assert io.read_cgns(tmp_path / f"{case}.cgns").blocks
+    for case in layers + cuts + ("annulus",):
+        assert (tmp_path / f"{case}-quality.txt").read_text().startswith(f"# {case}: ")
+        assert io.read_grid(tmp_path / f"{case}.vts")[0].num_points > 0
+    for case in layers + ("annulus",):
+        assert (tmp_path / f"{case}-wall.png").read_bytes()[:8] == PNG
+    ellipse = io.read_plot3d(tmp_path / "layers-ellipse.x")[0].points
+    np.testing.assert_array_equal(ellipse[0], ellipse[-1])  # closed: the seam line repeated, as O-grids are
+    assert json.loads((tmp_path / "cascade-6412-stagger30-report.json").read_text())["stagger_deg"] == 30
+    for case in ("naca0012-O-elliptic", "naca2412-H-elliptic"):
+        report = json.loads((tmp_path / f"{case}-report.json").read_text())
+        assert report["method"] == "elliptic" and report["converged"] is True
+        assert report["wall_orthogonality_max_deviation_deg"] < 0.5
+    # The five-digit section through a Selig file, its first cell from y+ = 1 at Re = 6e6.
+    from meshloom.structured import first_cell_height, naca, read_airfoil
+
+    foil = read_airfoil(tmp_path / "naca23012.dat")
+    np.testing.assert_allclose(foil.points, naca("23012", n=161).points, atol=1e-11)
+    assert (tmp_path / "naca23012.dat").read_text().splitlines()[1].split()[0].startswith("1.0")  # Selig: TE first
+    report = json.loads((tmp_path / "naca23012-dat-report.json").read_text())
+    first = first_cell_height(1.0, 6e6)
+    assert report["first_cell_requested"] == pytest.approx(first, rel=1e-12)
+    assert abs(report["first_cell_min"] / first - 1) < 0.01 and abs(report["first_cell_max"] / first - 1) < 0.01
+    assert f"{first:.3g} chords, is first_cell_height(1, 6e+06)" in summary
+    # Lecture 3.4: the held (Dirichlet) cut kinks the lines, the periodic one does not.
+    held, periodic = (json.loads((tmp_path / f"{case}-report.json").read_text()) for case in cuts)
+    assert held["converged"] and periodic["converged"]
+    assert held["periodic_cut"] is False and periodic["periodic_cut"] is True
+    assert periodic["kink_at_cut_deg"] < 1.5 * periodic["median_turn_elsewhere_deg"]
+    assert held["kink_at_cut_deg"] > 3 * periodic["kink_at_cut_deg"]
+    assert f"turn {held['kink_at_cut_deg']:.2f} deg where they cross it" in summary
+    for case in cuts:
+        assert (tmp_path / f"{case}-cut.png").read_bytes()[:8] == PNG
     for case in ("two-ellipses", "triangle", "annulus", "pseudo-rectangular", "curved-box", "channel"):
         assert (tmp_path / f"{case}-quality.txt").exists()
     grid_table, vessel_table = summary.split("| vessel case |")
@@ -223,6 +261,9 @@ def test_cascade_command_writes_cgns_report_and_picture(tmp_path, capsys):
     assert len(grid.connections) == 2 and all(c.translation is not None for c in grid.connections)
     assert {p.kind for p in grid.boundaries} == {"wall", "inflow", "outflow", "periodic"}
     assert png.read_bytes()[:8] == PNG
+    wall = tmp_path / "row-wall.png"  # the zoom on the middle blade's leading edge, as the airfoil command's
+    assert wall.read_bytes()[:8] == PNG and wall.read_bytes() != png.read_bytes()
+    assert f"wrote {png} and {wall}" in capsys.readouterr().out
 
 
 def test_cascade_command_elliptic_writes_an_orthogonal_passage(tmp_path, capsys):
@@ -447,3 +488,144 @@ def test_negative_rewriting_follows_the_named_command_only():
     assert parser.parse_args(argv).seed == [[-12.5, 30.0, 4.0]]
     assert _negative_values(parser, ["phantom", "--seed", "-1e3", "-o", "p.nii"])[1] == "--seed=-1e3"
     assert _negative_values(parser, ["airfoil", "--first-cell", "-1e-5"])[1:] == ["--first-cell=-1e-5"]
+
+
+def test_python_dash_m_meshloom_runs_the_command(tmp_path):
+    run = [sys.executable, "-m", "meshloom"]
+    version = subprocess.run([*run, "--version"], capture_output=True, text=True)
+    assert version.returncode == 0 and version.stdout.startswith("meshloom ")
+    helped = subprocess.run([*run, "cascade", "--help"], capture_output=True, text=True)
+    assert helped.returncode == 0 and "usage: meshloom cascade" in helped.stdout and "--y-plus" in helped.stdout
+    out = tmp_path / "e.x"
+    built = subprocess.run([*run, "example", "triangle", "-o", str(out)], capture_output=True, text=True)
+    assert built.returncode == 0 and io.read_plot3d(out)[0].num_points > 0
+    failed = subprocess.run([*run, "airfoil", "--naca", "00x2", "-o", str(tmp_path / "g.x")], capture_output=True,
+                            text=True)
+    assert failed.returncode == 2 and "meshloom airfoil: error:" in failed.stderr and "NACA" in failed.stderr
+    refused = subprocess.run([*run, "airfoil", "--topology", "Q"], capture_output=True, text=True)
+    assert refused.returncode == 2 and "invalid choice" in refused.stderr  # argparse's exit code passes too
+
+
+AIRFOIL = ["airfoil", "--naca", "0012", "--topology", "O", "--ni", "81", "--nj", "21", "--first-cell", "1e-4",
+           "--farfield", "5"]
+CASCADE = ["cascade", "--naca", "0012", "--pitch", "1", "--stagger", "20", "--ni", "61", "--nj", "17"]
+
+
+def _is_text(path) -> bool:
+    return all(c in b"0123456789+-.eE \t\r\n" for c in path.read_bytes()[:2000])
+
+
+@pytest.mark.parametrize("command,name,check", [
+    (AIRFOIL, "g.cgns", lambda p: io.read_cgns(p).blocks[0].points.shape == (81, 21, 2)),
+    (AIRFOIL, "g.CGNS", lambda p: io.read_cgns(p).blocks[0].points.shape == (81, 21, 2)),
+    (AIRFOIL, "g.su2", lambda p: p.read_text().startswith("NDIME= 2")),
+    (AIRFOIL, "g.vts", lambda p: io.read_grid(p)[0].points.shape == (81, 21, 2)),
+    (AIRFOIL, "g.xyz", lambda p: _is_text(p) and io.read_plot3d(p)[0].points.shape == (81, 21, 2)),
+    (AIRFOIL, "g.grid", lambda p: _is_text(p) and io.read_plot3d(p)[0].points.shape == (81, 21, 2)),
+    (CASCADE, "row.cgns", lambda p: len(io.read_cgns(p).connections) == 2),
+    (CASCADE, "row.su2", lambda p: p.read_text().startswith("NDIME= 2") and "MARKER_TAG= periodic_upper" in p.read_text()),
+    (CASCADE, "row.p3d", lambda p: _is_text(p) and io.read_plot3d(p)[0].points.shape == (61, 17, 2)),
+    (["example", "triangle"], "t.vtm", lambda p: len(io.read_grid(p)) == 1),
+    (["example", "triangle"], "t.g", lambda p: _is_text(p) and len(io.read_plot3d(p)) == 1),
+])
+def test_the_file_name_sets_the_format(tmp_path, capsys, command, name, check):
+    out = tmp_path / name
+    assert main([*command, "-o", str(out)]) == 0
+    assert check(out)
+
+
+@pytest.mark.parametrize("command,name,fmt", [(AIRFOIL, "g.x", "plot3d"), (AIRFOIL, "g.p3d", "plot3d"),
+                                              (CASCADE, "row.x", "plot3d"), (AIRFOIL, "g.grid", "cgns"),
+                                              (["example", "triangle"], "t.xyz", "plot3d")])
+def test_a_format_that_fits_the_name_is_used(tmp_path, capsys, command, name, fmt):
+    out = tmp_path / name
+    assert main([*command, "-o", str(out), "--format", fmt]) == 0
+    if fmt == "plot3d":
+        assert not _is_text(out) and io.read_plot3d(out)[0].num_points > 0  # unformatted, as asked
+    else:
+        assert io.read_cgns(out).blocks[0].points.shape == (81, 21, 2)  # an unknown ending: --format says
+
+
+@pytest.mark.parametrize("command,name,fmt,message", [
+    (AIRFOIL, "g.cgns", "plot3d-ascii", "--format plot3d-ascii contradicts the file name g.cgns: .cgns is cgns"),
+    (AIRFOIL, "g.x", "cgns", "--format cgns contradicts the file name g.x: .x is plot3d-ascii or plot3d"),
+    (AIRFOIL, "g.su2", "vts", "--format vts contradicts the file name g.su2: .su2 is su2"),
+    (CASCADE, "row.cgns", "su2", "--format su2 contradicts the file name row.cgns: .cgns is cgns"),
+    (CASCADE, "row.vts", None, "cannot write row.vts: .vts is vts, which this command does not write"),
+    (["example", "triangle"], "t.cgns", None, "cannot write t.cgns: .cgns is cgns"),
+    (["example", "triangle"], "t.vts", "plot3d", "--format plot3d contradicts the file name t.vts: .vts is vts"),
+])
+def test_a_format_that_contradicts_the_name_is_refused_before_the_work(tmp_path, capsys, command, name, fmt,
+                                                                        message):
+    out = tmp_path / name
+    args = [*command, "-o", str(out)] + (["--format", fmt] if fmt else [])
+    assert main(args) == 2
+    captured = capsys.readouterr()
+    assert message in captured.err
+    assert "wrote" not in captured.out and not list(tmp_path.iterdir())  # nothing built, nothing written
+
+
+def test_build_checks_the_format_against_the_job_output_name(tmp_path, capsys):
+    job = resources.files("meshloom") / "data" / "jobs" / "channel.toml"
+    with resources.as_file(job) as path:
+        assert main(["build", str(path), "-o", str(tmp_path), "--format", "vtm"]) == 2
+        assert "--format vtm contradicts the file name channel.x" in capsys.readouterr().err
+        assert not list(tmp_path.iterdir())
+
+
+def test_formats_and_help_name_the_same_choices(capsys):
+    from meshloom.cli import AIRFOIL_FORMATS, CASCADE_FORMATS, build_parser
+
+    parser = build_parser()
+    commands = next(a for a in parser._actions if a.dest == "command").choices
+    for name, formats in (("airfoil", AIRFOIL_FORMATS), ("cascade", CASCADE_FORMATS)):
+        action = next(a for a in commands[name]._actions if a.dest == "format")
+        assert tuple(action.choices) == formats and action.default is None  # the name decides by default
+        assert ".cgns cgns" in action.help and "contradicts" in action.help
+    # The --format names are a contract: scripts pass them.
+    assert AIRFOIL_FORMATS == ("plot3d-ascii", "plot3d", "vts", "cgns", "su2")
+    assert CASCADE_FORMATS == ("plot3d-ascii", "plot3d", "cgns", "su2")
+
+
+def test_cascade_command_first_cell_from_y_plus(tmp_path, capsys):
+    from meshloom.structured import first_cell_height
+
+    out = tmp_path / "row.x"
+    assert main([*CASCADE, "--ni", "101", "--nj", "25", "--y-plus", "5", "--reynolds", "1e6", "-o", str(out)]) == 0
+    expected = first_cell_height(5, 1e6)
+    assert f"first cell for y+ = 5 at Re = 1e+06: {expected:.3e} chords" in capsys.readouterr().out
+    report = json.loads((tmp_path / "row-report.json").read_text())
+    assert report["first_cell_requested"] == pytest.approx(expected, rel=1e-12)
+    assert 1e-4 < expected < 2e-4 and report["first_cell_min"] == pytest.approx(expected, rel=0.05)
+    # Another Reynolds number, another first cell: the option reaches the grid.
+    assert main([*CASCADE, "--ni", "101", "--nj", "25", "--y-plus", "5", "--reynolds", "1e5", "-o", str(out)]) == 0
+    assert json.loads((tmp_path / "row-report.json").read_text())["first_cell_requested"] == pytest.approx(
+        first_cell_height(5, 1e5), rel=1e-12)
+
+
+@pytest.mark.parametrize("command", [AIRFOIL, CASCADE])
+@pytest.mark.parametrize("args,message", [
+    (["--y-plus", "1"], "--y-plus needs --reynolds"),
+    (["--reynolds", "1e6"], "--reynolds goes with --y-plus"),
+    (["--y-plus", "1", "--reynolds", "1e6", "--first-cell", "1e-4"], "give --first-cell or --y-plus"),
+    (["--y-plus", "-1", "--reynolds", "1e6"], "y_plus must be positive, got -1"),
+    (["--y-plus", "1", "--reynolds", "0"], "reynolds must be positive, got 0"),
+])
+def test_y_plus_errors(tmp_path, capsys, command, args, message):
+    base = [a for a in command if a not in ("--first-cell", "1e-4")]
+    assert main([*base, *args, "-o", str(tmp_path / "g.x")]) == 2
+    assert message in capsys.readouterr().err
+    assert not (tmp_path / "g.x").exists()
+
+
+def test_cut_kink_measures_the_turn_across_an_o_grid_cut():
+    from meshloom.demo import cut_kink
+    from meshloom.structured import examples
+
+    ring = examples.annulus(65, 9).points
+    kink, typical = cut_kink(ring)
+    assert kink == pytest.approx(360 / 64, rel=1e-6) and typical == pytest.approx(360 / 64, rel=1e-6)
+    bent = ring.copy()
+    bent[0, 1:-1] = bent[-1, 1:-1] = 1.03 * bent[0, 1:-1]  # the cut points moved outward: a kink there only
+    kink, typical = cut_kink(bent)
+    assert kink > 3 * typical and typical == pytest.approx(360 / 64, rel=1e-6)

@@ -7,7 +7,7 @@ import numpy as np
 
 from .grid import StructuredGrid
 
-__all__ = ["plot_grids", "DEFAULT_METRIC"]
+__all__ = ["plot_grids", "plot_cascade", "leading_edge_box", "DEFAULT_METRIC"]
 
 DEFAULT_METRIC = "max_angle_deviation_deg"
 _LABELS = {
@@ -94,3 +94,34 @@ def plot_grids(grids: list[StructuredGrid], path: str | Path, metric: str = DEFA
     plt.close(fig)
     tmp.replace(path)
     return path
+
+
+def leading_edge_box(contour, chord: float, half: float = 0.05, behind: float = 0.03) -> tuple[float, float, float, float]:
+    """(xmin, xmax, ymin, ymax): a square of half-width ``half`` chords around a blade's leading
+    edge, its centre ``behind`` chords from the leading edge toward the trailing edge, so that
+    the nose and the first cells on both sides are in view. ``contour``: float64 (n, 2), Selig
+    order (its ends the trailing edge); the leading edge is the point farthest from the trailing
+    edge."""
+    contour = np.asarray(contour, dtype=float)
+    te = 0.5 * (contour[0] + contour[-1])
+    le = contour[np.argmax(np.linalg.norm(contour - te, axis=1))]
+    along = (te - le) / np.linalg.norm(te - le)
+    cx, cy = le + behind * chord * along
+    h = half * chord
+    return (float(cx - h), float(cx + h), float(cy - h), float(cy + h))
+
+
+def plot_cascade(cascade, path: str | Path, title: str | None = None, passages: int = 3) -> tuple[Path, Path]:
+    """Write two PNGs of a cascade grid (a meshloom.structured.cascade.CascadeGrid): ``path`` with
+    ``passages`` passages one pitch apart, and NAME-wall.png beside it, the same passages zoomed
+    on the leading edge of the middle blade (grid on both of its sides: the suction side from
+    the passage above it, the pressure side from the one below), every grid line drawn so that
+    the wall cells show. Returns both paths."""
+    path = Path(path)
+    blocks = cascade.passages(passages)
+    plot_grids(blocks, path, title=title)
+    middle = cascade.blade + (passages // 2) * np.asarray(cascade.translation)
+    wall = path.with_name(path.stem + "-wall.png")
+    plot_grids(blocks, wall, zoom=leading_edge_box(middle, cascade.chord), max_lines=1000,
+               title=f"{title or path.stem}: the wall cells at the middle blade's leading edge")
+    return path, wall
