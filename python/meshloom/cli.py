@@ -612,8 +612,8 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--format", choices=CASCADE_FORMATS,
                    help="grid file format; cgns and su2 carry the boundary conditions (and cgns the periodic "
                         f"connections) (default: {_format_help(CASCADE_FORMATS)})")
-    p.add_argument("--plot", help="also write a PNG of three passages and their quality, and a zoom on the middle "
-                                  "blade's leading edge with its wall cells (NAME-wall.png beside it)")
+    p.add_argument("--plot", help="also write a PNG of three passages and their quality, and a zoom on a blade's "
+                                  "leading edge with its wall cells on both sides (NAME-wall.png beside it)")
     p.set_defaults(func=cmd_cascade)
 
     p = sub.add_parser("phantom", help="vascular phantom image with its exact geometry",

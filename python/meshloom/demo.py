@@ -337,7 +337,7 @@ def run_demo(folder: Path) -> Path:
                 "NAME-wall.png near the wall. Airfoil and cascade grids (naca*, cascade-*): NAME.x (Plot3D, "
                 "unformatted), NAME.cgns (cuts, periodic connections and named boundaries), NAME-report.json (folds, "
                 "skew, growth, wall orthogonality, first cell and farfield achieved), NAME.png and NAME-wall.png "
-                "(cascades: three passages, and the wall cells at the middle blade's leading edge).",
+                "(cascades: three passages, and the wall cells on both sides of blade 1's leading edge).",
                 "", f"naca23012-dat: the five-digit NACA 23012 written as a Selig file (naca23012.dat) and read back "
                 f"(read_airfoil); its first cell, {first_cell_height(Y_PLUS, REYNOLDS):.3g} chords, is "
                 f"first_cell_height({Y_PLUS:g}, {REYNOLDS:g}): y+ = {Y_PLUS:g} at a chord Reynolds number of "

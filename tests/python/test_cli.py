@@ -261,7 +261,7 @@ def test_cascade_command_writes_cgns_report_and_picture(tmp_path, capsys):
     assert len(grid.connections) == 2 and all(c.translation is not None for c in grid.connections)
     assert {p.kind for p in grid.boundaries} == {"wall", "inflow", "outflow", "periodic"}
     assert png.read_bytes()[:8] == PNG
-    wall = tmp_path / "row-wall.png"  # the zoom on the middle blade's leading edge, as the airfoil command's
+    wall = tmp_path / "row-wall.png"  # the zoom on blade 1's leading edge, as the airfoil command's
     assert wall.read_bytes()[:8] == PNG and wall.read_bytes() != png.read_bytes()
     assert f"wrote {png} and {wall}" in capsys.readouterr().out
 

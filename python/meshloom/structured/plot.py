@@ -113,15 +113,14 @@ def leading_edge_box(contour, chord: float, half: float = 0.05, behind: float = 
 
 def plot_cascade(cascade, path: str | Path, title: str | None = None, passages: int = 3) -> tuple[Path, Path]:
     """Write two PNGs of a cascade grid (a meshloom.structured.cascade.CascadeGrid): ``path`` with
-    ``passages`` passages one pitch apart, and NAME-wall.png beside it, the same passages zoomed
-    on the leading edge of the middle blade (grid on both of its sides: the suction side from
-    the passage above it, the pressure side from the one below), every grid line drawn so that
-    the wall cells show. Returns both paths."""
+    ``passages`` passages one pitch apart, and NAME-wall.png beside it, zoomed on the leading
+    edge of blade 1 (one pitch above blade 0) with the two passages on its sides (its suction
+    side from passage 1, its pressure side from passage 0), every grid line drawn so that the
+    wall cells show. Returns both paths."""
     path = Path(path)
-    blocks = cascade.passages(passages)
-    plot_grids(blocks, path, title=title)
-    middle = cascade.blade + (passages // 2) * np.asarray(cascade.translation)
+    plot_grids(cascade.passages(passages), path, title=title)
     wall = path.with_name(path.stem + "-wall.png")
-    plot_grids(blocks, wall, zoom=leading_edge_box(middle, cascade.chord), max_lines=1000,
-               title=f"{title or path.stem}: the wall cells at the middle blade's leading edge")
+    blade = cascade.blade + np.asarray(cascade.translation)
+    plot_grids(cascade.passages(2), wall, zoom=leading_edge_box(blade, cascade.chord), max_lines=1000,
+               title=f"{title or path.stem}: the wall cells at blade 1's leading edge")
     return path, wall

@@ -28,3 +28,9 @@ def test_plot_cascade_writes_the_passages_and_the_wall_zoom(tmp_path):
         assert path.read_bytes()[:8] == PNG and path.stat().st_size > 20_000
     assert picture.read_bytes() != wall.read_bytes()
     assert not list(tmp_path.glob("*.part"))
+    # The zoom frames blade 1's nose with grid on both sides: passage 0 below it, passage 1 above.
+    xmin, xmax, ymin, ymax = leading_edge_box(cascade.blade + np.asarray(cascade.translation), cascade.chord)
+    for passage in cascade.passages(2):
+        p = passage.points.reshape(-1, 2)
+        inside = (p[:, 0] > xmin) & (p[:, 0] < xmax) & (p[:, 1] > ymin) & (p[:, 1] < ymax)
+        assert inside.sum() > 20, passage.name
