@@ -7,7 +7,7 @@ import numpy as np
 
 from .grid import StructuredGrid
 
-__all__ = ["plot_grids", "DEFAULT_METRIC"]
+__all__ = ["plot_grids", "plot_cascade", "leading_edge_box", "DEFAULT_METRIC"]
 
 DEFAULT_METRIC = "max_angle_deviation_deg"
 _LABELS = {
@@ -94,3 +94,33 @@ def plot_grids(grids: list[StructuredGrid], path: str | Path, metric: str = DEFA
     plt.close(fig)
     tmp.replace(path)
     return path
+
+
+def leading_edge_box(contour, chord: float, half: float = 0.05, behind: float = 0.03) -> tuple[float, float, float, float]:
+    """(xmin, xmax, ymin, ymax): a square of half-width ``half`` chords around a blade's leading
+    edge, its centre ``behind`` chords from the leading edge toward the trailing edge, so that
+    the nose and the first cells on both sides are in view. ``contour``: float64 (n, 2), Selig
+    order (its ends the trailing edge); the leading edge is the point farthest from the trailing
+    edge."""
+    contour = np.asarray(contour, dtype=float)
+    te = 0.5 * (contour[0] + contour[-1])
+    le = contour[np.argmax(np.linalg.norm(contour - te, axis=1))]
+    along = (te - le) / np.linalg.norm(te - le)
+    cx, cy = le + behind * chord * along
+    h = half * chord
+    return (float(cx - h), float(cx + h), float(cy - h), float(cy + h))
+
+
+def plot_cascade(cascade, path: str | Path, title: str | None = None, passages: int = 3) -> tuple[Path, Path]:
+    """Write two PNGs of a cascade grid (a meshloom.structured.cascade.CascadeGrid): ``path`` with
+    ``passages`` passages one pitch apart, and NAME-wall.png beside it, zoomed on the leading
+    edge of blade 1 (one pitch above blade 0) with the two passages on its sides (its suction
+    side from passage 1, its pressure side from passage 0), every grid line drawn so that the
+    wall cells show. Returns both paths."""
+    path = Path(path)
+    plot_grids(cascade.passages(passages), path, title=title)
+    wall = path.with_name(path.stem + "-wall.png")
+    blade = cascade.blade + np.asarray(cascade.translation)
+    plot_grids(cascade.passages(2), wall, zoom=leading_edge_box(blade, cascade.chord), max_lines=1000,
+               title=f"{title or path.stem}: the wall cells at blade 1's leading edge")
+    return path, wall
