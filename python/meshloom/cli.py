@@ -202,6 +202,15 @@ def _first_cell(args, default: float) -> float:
     return first
 
 
+def _add_solve_limits(parser, iterations: int) -> None:
+    """--tolerance and --max-iterations of an elliptic solve."""
+    parser.add_argument("--tolerance", type=float,
+                        help="elliptic method: relative residual to converge to; an unconverged grid is not written "
+                             "[1e-8]")
+    parser.add_argument("--max-iterations", type=int,
+                        help=f"elliptic method: most iterations of the solve [{iterations}]")
+
+
 def _refuse_unconverged(report: dict, tolerance: float) -> None:
     """A grid the elliptic solver did not finish is not written as if it were."""
     if report["converged"] is False:
@@ -539,10 +548,7 @@ def build_parser() -> argparse.ArgumentParser:
                         "point distributions, default); thomas-middlecoff: from the boundary point distributions, "
                         "blended across; none: plain Winslow off the wall. Around airfoils only initial works: "
                         "the other two fold the grid (an error says where) [initial]")
-    p.add_argument("--tolerance", type=float,
-                   help="elliptic method: relative residual to converge to; an unconverged grid is not written "
-                        "[1e-8]")
-    p.add_argument("--max-iterations", type=int, help="elliptic method: most iterations of the solve [200]")
+    _add_solve_limits(p, 200)
     p.add_argument("-o", "--output", required=True,
                    help="grid file to write; its ending sets the format unless --format is given")
     p.add_argument("--format", choices=AIRFOIL_FORMATS,
@@ -603,10 +609,7 @@ def build_parser() -> argparse.ArgumentParser:
                         "elliptic (H topology): the passage then solved by the elliptic equations with wall control "
                         "on both blades, lines orthogonal to them with --first-cell everywhere but at the edges, "
                         "periodic lines held [algebraic]")
-    p.add_argument("--tolerance", type=float,
-                   help="elliptic method: relative residual to converge to; an unconverged grid is not written "
-                        "[1e-8]")
-    p.add_argument("--max-iterations", type=int, help="elliptic method: most iterations of the solve [300]")
+    _add_solve_limits(p, 300)
     p.add_argument("--periodic-shift", default="auto", metavar="auto|none|M|M1,M2",
                    help="index offset of the periodic point pairs: point i of the lower periodic line is matched "
                         "with point i + M of the upper one (still one pitch up), so that the lines across the "
