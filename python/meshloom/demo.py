@@ -232,10 +232,6 @@ def _cfd_cases(folder: Path) -> list[tuple]:
         plot_cascade(cascade, folder / f"{name}.png",
                      title=f"NACA 6412{' blunt' if blade is blunt else ''} cascade, {cascade.topology}-type"
                            f"{', elliptic' if cascade.method == 'elliptic' else ''}, pitch 0.8, {angles} (3 passages)")
-        if name in ("cascade-6412", "cascade-6412-elliptic"):  # where the algebraic lines leave the blades off the normal
-            plot_grids(cascade.passages(2), folder / f"{name}-le.png", zoom=(-0.02, 0.04, 0.775, 0.835),
-                       max_lines=1000, title=f"NACA 6412 cascade, H-type, {cascade.method}: the pressure side at "
-                                             "blade 1's leading edge")
         rows.append((name, sum(b.num_points for b in blocks), creport["folded_cells"], creport["max_skew_deg"],
                      time.perf_counter() - start, what))
     # 3-D elliptic wall control, sliding faces, held and mixed walls: sections before and after.

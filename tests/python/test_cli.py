@@ -162,8 +162,6 @@ def test_demo_writes_every_case(tmp_path):
     assert shifted["max_skew_deg_outflow"] < axial["max_skew_deg_outflow"]
     smoothed = json.loads((tmp_path / "cascade-6412-elliptic-report.json").read_text())
     assert smoothed["converged"] and smoothed["wall_orthogonality_max_deviation_deg"] < 0.05
-    for case in ("cascade-6412-le", "cascade-6412-elliptic-le"):
-        assert (tmp_path / f"{case}.png").read_bytes()[:8] == PNG
     assert (tmp_path / "elliptic-3d-wall.png").read_bytes()[:8] == PNG
     assert (tmp_path / "elliptic-3d-sliding.png").read_bytes()[:8] == PNG
     assert (tmp_path / "elliptic-3d-hold.png").read_bytes()[:8] == PNG
