@@ -25,14 +25,15 @@ def _format_help(formats: tuple[str, ...]) -> str:
     named = [f"{ending} {says[0]}" for ending, says in ENDING_FORMATS.items()
              if says[0] in formats and ending not in PLOT3D_ENDINGS]
     return (f"from the file name, {', '.join(named)}, {'/'.join(PLOT3D_ENDINGS)} (and any other ending) "
-            "plot3d-ascii; a --format that contradicts a known ending is an error")
+            "plot3d-ascii; a --format given is used as given (a note says when the ending says otherwise)")
 
 
 def output_format(path, fmt: str | None, formats: tuple[str, ...]) -> str:
     """The format to write ``path`` in: ``fmt`` (--format) if given, else the one its ending says
     (plot3d-ascii for the Plot3D endings and for endings no format claims). InputError for a
-    format not in ``formats``, for an ending whose format is not in ``formats`` and for a ``fmt``
-    that contradicts a known ending (``-o grid.cgns --format plot3d``)."""
+    format not in ``formats`` and for an ending whose format is not in ``formats``. A ``fmt`` that
+    contradicts a known ending is used as given, with a note: the issue's own command writes
+    ``-o grid.x --format cgns``, and scripts rely on it."""
     path = Path(path)
     ending = path.suffix.lower()
     says = ENDING_FORMATS.get(ending)
@@ -45,8 +46,8 @@ def output_format(path, fmt: str | None, formats: tuple[str, ...]) -> str:
     if fmt not in formats:
         raise InputError(f"unknown format '{fmt}' (one of {', '.join(formats)})")
     if says and fmt not in says:
-        raise InputError(f"--format {fmt} contradicts the file name {path.name}: {ending} is "
-                         f"{' or '.join(says)}; give a matching ending or leave --format out")
+        print(f"note: writing {path.name} as {fmt}, as --format says, though its ending {ending} usually holds "
+              f"{' or '.join(says)}")
     return fmt
 
 

@@ -553,31 +553,39 @@ def test_a_format_that_fits_the_name_is_used(tmp_path, capsys, command, name, fm
         assert io.read_cgns(out).blocks[0].points.shape == (81, 21, 2)  # an unknown ending: --format says
 
 
-@pytest.mark.parametrize("command,name,fmt,message", [
-    (AIRFOIL, "g.cgns", "plot3d-ascii", "--format plot3d-ascii contradicts the file name g.cgns: .cgns is cgns"),
-    (AIRFOIL, "g.x", "cgns", "--format cgns contradicts the file name g.x: .x is plot3d-ascii or plot3d"),
-    (AIRFOIL, "g.su2", "vts", "--format vts contradicts the file name g.su2: .su2 is su2"),
-    (CASCADE, "row.cgns", "su2", "--format su2 contradicts the file name row.cgns: .cgns is cgns"),
-    (CASCADE, "row.vts", None, "cannot write row.vts: .vts is vts, which this command does not write"),
-    (["example", "triangle"], "t.cgns", None, "cannot write t.cgns: .cgns is cgns"),
-    (["example", "triangle"], "t.vts", "plot3d", "--format plot3d contradicts the file name t.vts: .vts is vts"),
+@pytest.mark.parametrize("command,name,message", [
+    (CASCADE, "row.vts", "cannot write row.vts: .vts is vts, which this command does not write"),
+    (["example", "triangle"], "t.cgns", "cannot write t.cgns: .cgns is cgns"),
 ])
-def test_a_format_that_contradicts_the_name_is_refused_before_the_work(tmp_path, capsys, command, name, fmt,
-                                                                        message):
+def test_an_ending_the_command_cannot_write_is_refused_before_the_work(tmp_path, capsys, command, name, message):
     out = tmp_path / name
-    args = [*command, "-o", str(out)] + (["--format", fmt] if fmt else [])
-    assert main(args) == 2
+    assert main([*command, "-o", str(out)]) == 2
     captured = capsys.readouterr()
     assert message in captured.err
     assert "wrote" not in captured.out and not list(tmp_path.iterdir())  # nothing built, nothing written
 
 
-def test_build_checks_the_format_against_the_job_output_name(tmp_path, capsys):
+@pytest.mark.parametrize("command,name,fmt,check", [
+    # The issue's own command: -o grid.x --format plot3d-ascii|plot3d|cgns|su2.
+    (AIRFOIL, "grid.x", "cgns", lambda p: io.read_cgns(p).blocks[0].points.shape == (81, 21, 2)),
+    (AIRFOIL, "grid.x", "su2", lambda p: p.read_text().startswith("NDIME= 2")),
+    (AIRFOIL, "g.cgns", "plot3d-ascii", lambda p: _is_text(p) and io.read_plot3d(p)[0].points.shape == (81, 21, 2)),
+    (CASCADE, "row.cgns", "su2", lambda p: p.read_text().startswith("NDIME= 2")),
+])
+def test_a_format_given_is_used_with_a_note_when_the_ending_says_otherwise(tmp_path, capsys, command, name, fmt,
+                                                                           check):
+    out = tmp_path / name
+    assert main([*command, "-o", str(out), "--format", fmt]) == 0
+    assert f"note: writing {name} as {fmt}, as --format says" in capsys.readouterr().out
+    assert check(out)
+
+
+def test_build_honours_its_format_against_the_job_output_name(tmp_path, capsys):
     job = resources.files("meshloom") / "data" / "jobs" / "channel.toml"
     with resources.as_file(job) as path:
-        assert main(["build", str(path), "-o", str(tmp_path), "--format", "vtm"]) == 2
-        assert "--format vtm contradicts the file name channel.x" in capsys.readouterr().err
-        assert not list(tmp_path.iterdir())
+        assert main(["build", str(path), "-o", str(tmp_path), "--format", "vtm"]) == 0
+    assert "note: writing channel.x as vtm" in capsys.readouterr().out
+    assert (tmp_path / "channel.x").read_bytes()[:5] == b"<?xml"  # a VTK multiblock file, as asked
 
 
 def test_formats_and_help_name_the_same_choices(capsys):
@@ -588,7 +596,7 @@ def test_formats_and_help_name_the_same_choices(capsys):
     for name, formats in (("airfoil", AIRFOIL_FORMATS), ("cascade", CASCADE_FORMATS)):
         action = next(a for a in commands[name]._actions if a.dest == "format")
         assert tuple(action.choices) == formats and action.default is None  # the name decides by default
-        assert ".cgns cgns" in action.help and "contradicts" in action.help
+        assert ".cgns cgns" in action.help and "used as given" in action.help
     # The --format names are a contract: scripts pass them.
     assert AIRFOIL_FORMATS == ("plot3d-ascii", "plot3d", "vts", "cgns", "su2")
     assert CASCADE_FORMATS == ("plot3d-ascii", "plot3d", "cgns", "su2")
