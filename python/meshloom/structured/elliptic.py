@@ -163,18 +163,8 @@ def elliptic(grid, *, periodic_i: bool = False, wake_points: int = 0, wall_contr
     for side in sides:
         if side not in SIDES:
             raise InputError(f"sliding sides are {', '.join(SIDES)}; got {side!r}")
-    if wall_range is None:
-        wall_range = (0, 0)
-    elif not _index_pair(wall_range):
-        raise InputError(f"wall_range must be two non-negative integers (i0, i1), got {wall_range!r}")
-    elif wall == "none":
-        raise InputError("wall_range picks the wall part of j = 0 for wall control, which is off (wall_control none)")
-    if wall_range_top is None:
-        wall_range_top = (0, 0)
-    elif not _index_pair(wall_range_top):
-        raise InputError(f"wall_range_top must be two non-negative integers (i0, i1), got {wall_range_top!r}")
-    elif wall == "none":
-        raise InputError("wall_range_top picks a wall on j = nj - 1 for wall control, which is off (wall_control none)")
+    wall_range = _wall_range(wall_range, "wall_range", "the wall part of j = 0", wall)
+    wall_range_top = _wall_range(wall_range_top, "wall_range_top", "a wall on j = nj - 1", wall)
     pairs = _translated_pairs(translated_pairs)
     move = np.asarray(translation, dtype=float) if np.shape(translation) == (2,) else None
     if move is None or not np.all(np.isfinite(move)):
@@ -197,6 +187,17 @@ def elliptic(grid, *, periodic_i: bool = False, wake_points: int = 0, wall_contr
                           int(out["factorizations"]), float(out["residual"]), float(out["initial_residual"]),
                           bool(out["converged"]), float(out["wall_angle_max_deg"]), float(out["first_cell_max_error"]),
                           bool(out["multigrid"]), int(out["krylov_iterations"]), residual_floor(out["points"]))
+
+
+def _wall_range(value, name: str, what: str, wall: str) -> tuple[int, int]:
+    """A wall range option: None -> (0, 0); InputError unless two non-negative integers under wall control."""
+    if value is None:
+        return (0, 0)
+    if not _index_pair(value):
+        raise InputError(f"{name} must be two non-negative integers (i0, i1), got {value!r}")
+    if wall == "none":
+        raise InputError(f"{name} picks {what} for wall control, which is off (wall_control none)")
+    return value
 
 
 def _index_pair(value) -> bool:
