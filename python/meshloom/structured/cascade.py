@@ -70,7 +70,6 @@ from .airfoil_grids import check_first_cell_resolved, clustered_base
 from .cascade_blunt import base_block, base_figures, base_point_count, blunt_o_loop
 from .cascade_elliptic import check_method, smooth_passage
 from .cascade_shift import best_shift, resolve_shift, shifted_pairs
-from .elliptic import floor_note, residual_floor
 from .folds import check_unfolded, fold_count, folded_cells, folded_mask
 from .grid import StructuredGrid
 from .multiblock import BoundaryPatch, Connection, MultiBlockGrid
@@ -373,10 +372,7 @@ def cascade_grid(blade, pitch: float, *, chord: float = 1.0, stagger: float | No
         return grid
     start = time.perf_counter()
     smoothed = smooth_passage(grid, tolerance, max_iterations, progress)
-    seconds = grid.seconds + time.perf_counter() - start
-    info = dict(smoothed.elliptic, residual_floor=residual_floor(smoothed.multiblock.blocks[0].points))
-    notes = smoothed.notes + [n for n in [floor_note(info, tolerance, "elliptic passage")] if n]
-    return dataclasses.replace(smoothed, seconds=seconds, elliptic=info, notes=notes)
+    return dataclasses.replace(smoothed, seconds=grid.seconds + time.perf_counter() - start)
 
 
 def _algebraic_cascade(blade, pitch, *, chord, stagger, inlet_angle, outlet_angle, topology, ni, nj, first_cell,

@@ -30,7 +30,7 @@ from __future__ import annotations
 import dataclasses
 
 from .._core import InputError, MeshingError
-from .elliptic import elliptic
+from .elliptic import elliptic, floor_note
 from .grid import StructuredGrid
 
 __all__ = ["smooth_passage", "check_method", "METHODS"]
@@ -51,7 +51,8 @@ def check_method(method: str, topology: str) -> None:
 
 def smooth_passage(grid, tolerance: float = 1e-8, max_iterations: int = 300, progress=None):
     """``grid`` (a CascadeGrid) with its passage block solved by the elliptic equations (see the
-    module documentation). The result's ``elliptic`` holds iterations, residual, converged and the
+    module documentation). The result's ``elliptic`` holds iterations, residual, converged, the
+    residual's round-off floor and the
     smoothing passes (P, Q) used: (5, 0), or (0, 0) (the algebraic grid's control kept, wall
     control only) where smoothed control folds a cell. MeshingError if both fold."""
     check_method("elliptic", grid.topology)
@@ -82,7 +83,7 @@ def smooth_passage(grid, tolerance: float = 1e-8, max_iterations: int = 300, pro
     if not out.converged:
         notes.append(f"the elliptic passage did not converge: residual {out.residual:.2g} after {out.iterations} "
                      f"iterations (tolerance {tolerance:g})")
-    info = {"iterations": out.iterations, "residual": out.residual, "converged": out.converged,
-            "smoothing_passes": list(passes), "wall_angle_max_deg": out.wall_angle_max_deg,
+    info = {**out.summary(), "smoothing_passes": list(passes), "wall_angle_max_deg": out.wall_angle_max_deg,
             "first_cell_max_error": out.first_cell_max_error}
+    notes += [n for n in [floor_note(info, tolerance, "elliptic passage")] if n]
     return dataclasses.replace(grid, multiblock=multi, notes=notes, method="elliptic", elliptic=info)
