@@ -15,7 +15,7 @@ from . import io
 from .structured import MultiBlockGrid, examples, find_connections
 from .structured.jobs import load_job, run_job
 from .structured.plot import plot_grids
-from .structured.quality import grid_quality
+from .structured.quality import cut_kink, grid_quality
 
 
 def _cases():
@@ -80,17 +80,6 @@ def _write_example(folder: Path, name: str, grids: list, what: str, zoom=None, z
         plot_grids(grids, folder / f"{name}-{zoom_name}.png", zoom=zoom, max_lines=1000,
                    title=f"{name}: {zoom_title}")
     return name, sum(g.num_points for g in grids), folded, worst, 0.0, what
-
-
-def cut_kink(points: np.ndarray) -> tuple[float, float]:
-    """An O-grid's (columns 0 and ni - 1 the same points, the branch cut) largest turning angle
-    (deg) of its i-lines where they cross the cut, and their median turn elsewhere, over the
-    interior j-lines: lecture 3.4's kink of a Dirichlet cut is the first well above the second."""
-    core = np.asarray(points, dtype=float)[:-1]
-    before, after = core - np.roll(core, 1, axis=0), np.roll(core, -1, axis=0) - core
-    cross = before[..., 0] * after[..., 1] - before[..., 1] * after[..., 0]
-    turn = np.degrees(np.abs(np.arctan2(cross, np.einsum("ijk,ijk->ij", before, after))))[:, 1:-1]
-    return float(turn[0].max()), float(np.median(turn[1:]))
 
 
 def _cut_cases(folder: Path) -> tuple[list[tuple], dict]:

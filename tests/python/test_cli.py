@@ -634,7 +634,7 @@ def test_y_plus_errors(tmp_path, capsys, command, args, message):
 
 
 def test_cut_kink_measures_the_turn_across_an_o_grid_cut():
-    from meshloom.demo import cut_kink
+    from meshloom.structured.quality import cut_kink
     from meshloom.structured import examples
 
     ring = examples.annulus(65, 9).points

@@ -31,7 +31,8 @@ from ..progress import ProgressArg, progress_callback
 from .grid import StructuredGrid
 from .multiblock import MultiBlockGrid
 
-__all__ = ["GridQuality", "MultiBlockQuality", "grid_quality", "multiblock_quality", "max_growth_along_i"]
+__all__ = ["GridQuality", "MultiBlockQuality", "grid_quality", "multiblock_quality", "max_growth_along_i",
+           "cut_kink"]
 
 
 def _metric_table(fields: dict) -> list[str]:
@@ -166,3 +167,14 @@ def max_growth_along_i(blocks: Iterable[StructuredGrid]) -> float:
         if len(along) > 1:
             worst = max(worst, float((np.maximum(along[1:] / along[:-1], along[:-1] / along[1:]) - 1).max()))
     return worst
+
+
+def cut_kink(points: np.ndarray) -> tuple[float, float]:
+    """An O-grid's (columns 0 and ni - 1 the same points, the branch cut) largest turning angle
+    (deg) of its i-lines where they cross the cut, and their median turn elsewhere, over the
+    interior j-lines: lecture 3.4's kink of a Dirichlet cut is the first well above the second."""
+    core = np.asarray(points, dtype=float)[:-1]
+    before, after = core - np.roll(core, 1, axis=0), np.roll(core, -1, axis=0) - core
+    cross = before[..., 0] * after[..., 1] - before[..., 1] * after[..., 0]
+    turn = np.degrees(np.abs(np.arctan2(cross, np.einsum("ijk,ijk->ij", before, after))))[:, 1:-1]
+    return float(turn[0].max()), float(np.median(turn[1:]))

@@ -4,6 +4,7 @@ import pytest
 import meshloom
 from meshloom.structured import StructuredGrid, elliptic, naca
 from meshloom.structured.airfoil_grids import airfoil_grid
+from meshloom.structured.quality import cut_kink
 
 
 def signed_areas(p):
@@ -58,17 +59,6 @@ def test_elliptic_smooths_the_perturbed_annulus():
     assert (radius[:, 1:] > radius[:, :-1]).all()
 
 
-def kink_at_cut(p):
-    """Largest turning angle (deg) of the xi-lines where they cross the branch cut, and the
-    median turning angle of the xi-lines elsewhere."""
-    ring = np.concatenate([p[-2:-1], p], axis=0)  # column ni-2 before column 0
-    seg = np.diff(ring, axis=0)   # seg[k] goes from column k-1 to column k (k = 0 crosses the cut)
-    turn = np.degrees(np.abs(np.arctan2(seg[1:, :, 0] * seg[:-1, :, 1] - seg[1:, :, 1] * seg[:-1, :, 0],
-                                        np.einsum("ijk,ijk->ij", seg[1:], seg[:-1]))))
-    inner = turn[:, 1:-1]          # interior j only
-    return inner[0].max(), np.median(inner[1:-1])
-
-
 def test_periodic_cut_gives_smooth_lines_dirichlet_cut_a_kink():
     # Lecture 3.4: a cut held in place (Dirichlet) leaves a kink where the lines cross it; solved
     # as a periodic condition the lines cross smoothly.
@@ -77,8 +67,8 @@ def test_periodic_cut_gives_smooth_lines_dirichlet_cut_a_kink():
     dirichlet = elliptic(p0, periodic_i=True, wall_control=False, interior_control=False, periodic_cut=False)
     assert periodic.converged and dirichlet.converged
     np.testing.assert_array_equal(dirichlet.grid.points[0], p0[0])
-    kink_p, typical_p = kink_at_cut(periodic.grid.points)
-    kink_d, _ = kink_at_cut(dirichlet.grid.points)
+    kink_p, typical_p = cut_kink(periodic.grid.points)
+    kink_d, _ = cut_kink(dirichlet.grid.points)
     assert kink_p < 1.5 * typical_p
     assert kink_d > 3 * kink_p
 
