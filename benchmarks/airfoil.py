@@ -9,8 +9,10 @@ import time
 
 import numpy as np
 
-from meshloom.structured import hyperbolic, naca, redistribute
-from meshloom.structured.airfoil_grids import airfoil_grid, points_for_growth
+from meshloom.airfoil import naca
+from meshloom.airfoil.airfoil_grid import airfoil_grid
+from meshloom.airfoil.wall_spacing import points_for_growth
+
 from timing import best_of
 
 ANCHOR = {"hyperbolic_seconds": (0.8, 1.3), "hyperbolic_max_skew_deg": 13.3, "hyperbolic_max_normal_growth": 0.131,

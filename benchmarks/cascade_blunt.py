@@ -8,8 +8,9 @@ surface redistribution), with its quality figures from the report. Times on a sh
 noisy; the ratio is the figure to read."""
 from __future__ import annotations
 
-from meshloom.structured import naca
-from meshloom.structured.cascade import cascade_grid
+from meshloom.airfoil import naca
+from meshloom.cascade.cascade_grid import cascade_grid
+
 from timing import best_of
 
 

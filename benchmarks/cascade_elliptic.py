@@ -8,8 +8,9 @@ orthogonality over each blade but its two edge points, first-cell range, largest
 skew over every block (the worst cells are the blade-edge corners of the H topology)."""
 from __future__ import annotations
 
-from meshloom.structured import naca
-from meshloom.structured.cascade import cascade_grid
+from meshloom.airfoil import naca
+from meshloom.cascade.cascade_grid import cascade_grid
+
 from timing import best_of
 
 CASES = [

@@ -16,8 +16,9 @@ from __future__ import annotations
 import numpy as np
 
 from meshloom import MeshingError
-from meshloom.structured.cascade import cascade_grid
+from meshloom.cascade.cascade_grid import cascade_grid
 from meshloom.structured.quality import grid_quality
+
 from timing import best_of
 
 CASES = [("6412", 0.8, dict(inlet_angle=45, outlet_angle=15), "6412 p0.8 45->15"),

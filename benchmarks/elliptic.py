@@ -15,8 +15,9 @@ import time
 import numpy as np
 
 from meshloom import MeshingError
-from meshloom.structured import elliptic, grid_quality, naca
-from meshloom.structured.airfoil_grids import airfoil_grid
+from meshloom.airfoil import naca
+from meshloom.airfoil.airfoil_grid import airfoil_grid
+from meshloom.structured import elliptic, grid_quality
 
 FIRST_CELL = 1.04e-5
 

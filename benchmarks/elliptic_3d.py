@@ -14,8 +14,9 @@ import time
 
 import numpy as np
 
+from meshloom.examples.elliptic import elliptic_cube
 from meshloom.structured import elliptic_3d
-from meshloom.structured.elliptic_examples import elliptic_cube
+
 from timing import best_of
 
 SIZES = (17, 33, 65)

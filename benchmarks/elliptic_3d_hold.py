@@ -1,7 +1,7 @@
 """3-D elliptic held walls: ``elliptic_3d(..., walls={face}, wall_control="hold", hold_layers=h)`` on
-the cases of ``meshloom.structured.elliptic_3d_wall_examples`` (a twisted spherical-shell patch, a
+the cases of ``meshloom.examples.elliptic_3d_walls`` (a twisted spherical-shell patch, a
 sheared annulus with a periodic cut, a bumped plate's ``hyperbolic_3d`` grid leaned off its wall) and
-two ``hyperbolic_3d`` grids of ``meshloom.structured.hyperbolic_examples`` (the sphere's latitude band
+two ``hyperbolic_3d`` grids of ``meshloom.examples.hyperbolic`` (the sphere's latitude band
 and the swept, tapered wing), held one layer deep (the shell and the bump also three). Per case: the
 held first cells' largest angle off the wall's discrete normal (``first_cells``, the initial grid's,
 since held), whether the held layers are bit-identical to the initial grid's, outer / BiCGSTAB
@@ -31,10 +31,10 @@ from __future__ import annotations
 import numpy as np
 
 from meshloom import MeshingError
+from meshloom.examples import hyperbolic as hx
+from meshloom.examples.elliptic_3d_walls import CASES, first_cells, line_turns, sheared_annulus, solved_points
 from meshloom.structured import elliptic_3d, grid_quality
-from meshloom.structured import hyperbolic_examples as hx
-from meshloom.structured.elliptic_3d_wall_examples import (CASES, first_cells, line_turns, sheared_annulus,
-                                                           solved_points)
+
 from timing import best_of
 
 _AXIS = {"imin": 0, "jmin": 1, "kmin": 2}

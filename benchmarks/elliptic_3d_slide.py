@@ -2,7 +2,7 @@
 with those faces fixed (the anchor the issue names: fixed side faces, the 3-D solver's behaviour
 before sliding), measured side by side in the same run.
 
-Cases: ``SLIDING_CASES`` of ``meshloom.structured.elliptic_3d_wall_examples`` (a sheared unit box,
+Cases: ``SLIDING_CASES`` of ``meshloom.examples.elliptic_3d_walls`` (a sheared unit box,
 its sides imin/imax sliding; a sheared annulus sector with a jmin wall and sliding radial planes;
 the sheared annulus with a jmin wall and its outer cylinder jmax sliding, a curved face; the
 perturbed bump with a kmin wall and its four sides sliding), then the cases the issue names as
@@ -29,9 +29,9 @@ from __future__ import annotations
 import numpy as np
 
 from meshloom import MeshingError
+from meshloom.examples.elliptic_3d_walls import SLIDING_CASES, first_cells, sheared_annulus, twisted_shell
 from meshloom.structured import elliptic_3d, grid_quality
-from meshloom.structured.elliptic_3d_wall_examples import (SLIDING_CASES, first_cells, sheared_annulus,
-                                                          twisted_shell)
+
 from timing import best_of
 
 SIDES = ("imin", "imax", "jmin", "jmax")

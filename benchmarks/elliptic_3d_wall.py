@@ -1,5 +1,5 @@
 """3-D elliptic wall control benchmark: ``elliptic_3d(..., walls={face}, first_cell=...)`` on the
-cases of ``meshloom.structured.elliptic_3d_wall_examples`` (a twisted spherical-shell patch, a
+cases of ``meshloom.examples.elliptic_3d_walls`` (a twisted spherical-shell patch, a
 sheared cylindrical annulus with a periodic cut, a grid marched by ``hyperbolic_3d`` off a bumped
 plate and then leaned), each asked for a first cell 25-50 % away from the initial grid's, and the
 shell at 25^3 and 33^3 points (first cell scaled with the spacing, asked 25 % higher). Per case: the largest angle of a wall
@@ -17,8 +17,9 @@ from __future__ import annotations
 
 import numpy as np
 
+from meshloom.examples.elliptic_3d_walls import CASES, first_cells, twisted_shell
 from meshloom.structured import elliptic_3d, grid_quality
-from meshloom.structured.elliptic_3d_wall_examples import CASES, first_cells, twisted_shell
+
 from timing import best_of
 
 

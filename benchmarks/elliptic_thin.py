@@ -12,14 +12,14 @@ smoothed along xi) beside the old defaults (the anchor: 0.4 / n, and Q smoothed 
 along eta), in the same run."""
 from __future__ import annotations
 
-import time
-
 import itertools
 import re
+import time
 
 from meshloom import MeshingError
-from meshloom.structured import elliptic, grid_quality, naca
-from meshloom.structured.airfoil_grids import airfoil_grid
+from meshloom.airfoil import naca
+from meshloom.airfoil.airfoil_grid import airfoil_grid
+from meshloom.structured import elliptic, grid_quality
 
 FIRST_CELL = 1.04e-5
 CASES = [("0012", "C"), ("0012", "O"), ("0010", "O"), ("0008", "O"), ("0006", "O"), ("0006", "C"), ("0005", "O"),

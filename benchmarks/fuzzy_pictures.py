@@ -16,8 +16,9 @@ from pathlib import Path
 
 import numpy as np
 
-from meshloom.image import (connected_threshold, fuzzy_connectedness, make_phantom, marching_tetrahedra, plot_mip,
-                            render_surface)
+from meshloom.examples.phantoms import make_phantom
+from meshloom.image import connected_threshold, fuzzy_connectedness, marching_tetrahedra
+from meshloom.plot import plot_mip, render_surface
 
 
 def _dice(a, b) -> float:

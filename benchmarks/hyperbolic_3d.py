@@ -13,10 +13,11 @@ from __future__ import annotations
 
 import numpy as np
 
+from meshloom.airfoil.airfoil_grid import airfoil_grid
+from meshloom.airfoil.section import naca
+from meshloom.examples import hyperbolic as hx
 from meshloom.structured import hyperbolic_3d, layer_distances
-from meshloom.structured import hyperbolic_examples as hx
-from meshloom.structured.airfoil_grids import airfoil_grid
-from meshloom.structured.airfoil import naca
+
 from timing import best_of
 
 

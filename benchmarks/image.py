@@ -7,7 +7,8 @@ import time
 
 import numpy as np
 
-from meshloom.image import boundary_points, connected_threshold, make_phantom
+from meshloom.examples.phantoms import make_phantom
+from meshloom.image import boundary_points, connected_threshold
 
 
 def run() -> list[str]:

@@ -23,7 +23,8 @@ import time
 
 import numpy as np
 
-from meshloom.image import connected_threshold, make_phantom, mask_topology, remove_loops
+from meshloom.examples.phantoms import make_phantom
+from meshloom.image import connected_threshold, mask_topology, remove_loops
 
 SHAPE, SPACING = (512, 512, 200), (0.3, 0.3, 0.4)
 

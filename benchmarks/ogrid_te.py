@@ -17,8 +17,9 @@ from __future__ import annotations
 
 import numpy as np
 
-from meshloom.structured import naca
-from meshloom.structured.airfoil_grids import airfoil_grid
+from meshloom.airfoil import naca
+from meshloom.airfoil.airfoil_grid import airfoil_grid
+
 from timing import best_of
 
 FIRST, FAR = 1.04e-5, 15.0

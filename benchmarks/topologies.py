@@ -9,9 +9,10 @@ skew 13.3 deg, normal growth 0.131); it is not installable here, so its figures 
 ours, not re-measured. Times on a shared machine are noisy."""
 from __future__ import annotations
 
-from meshloom.structured import naca
-from meshloom.structured.airfoil_grids import airfoil_grid
-from meshloom.structured.cascade import cascade_grid
+from meshloom.airfoil import naca
+from meshloom.airfoil.airfoil_grid import airfoil_grid
+from meshloom.cascade.cascade_grid import cascade_grid
+
 from timing import best_of
 
 

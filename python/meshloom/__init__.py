@@ -1,7 +1,9 @@
 """meshloom: structured CFD grids and image-based vascular meshes.
 
 The algorithms are C++ (``meshloom._core``); this package gives them a numpy API, file formats,
-pictures and the ``meshloom`` command.
+pictures and the ``meshloom`` command. Areas: structured, airfoil, cascade, image, surface (and
+centerline, volume, partition to come); io holds every file format, plot the pictures, examples
+the lecture examples and phantoms, pipeline the end-to-end runs, cli the command.
 """
 from __future__ import annotations
 
@@ -11,7 +13,8 @@ from ._core import InputError, MeshingError
 
 __version__ = "0.1.0"
 
-__all__ = ["InputError", "MeshingError", "__version__", "cmake_prefix", "structured", "image", "io", "surface"]
+__all__ = ["InputError", "MeshingError", "__version__", "cmake_prefix", "structured", "airfoil", "cascade", "image",
+           "surface", "io"]
 
 
 def cmake_prefix() -> str:
@@ -20,5 +23,5 @@ def cmake_prefix() -> str:
     return str(Path(__file__).resolve().parent)
 
 
-from . import io, structured, surface  # noqa: E402  (the public sub-packages need the names above)
-from . import image  # noqa: E402,I001  (after io: meshloom.io re-exports the volume readers)
+# The areas and the file formats; examples, plot, pipeline and cli are imported where they are used.
+from . import airfoil, cascade, image, io, structured, surface  # noqa: E402  (they need the names above)

@@ -75,3 +75,11 @@ def cgnscheck_verdict(path) -> str:
 @pytest.fixture
 def cgnscheck():
     return cgnscheck_verdict
+
+
+def corner_cross_products(p):
+    """z-component of the edge cross product at each of the four corners of every cell: all of them
+    positive means no cell is folded or inverted (a stricter check than the diagonal area)."""
+    a, b, c, d = p[:-1, :-1], p[1:, :-1], p[1:, 1:], p[:-1, 1:]  # counter-clockwise in (i, j)
+    cross = lambda u, v: u[..., 0] * v[..., 1] - u[..., 1] * v[..., 0]  # noqa: E731
+    return np.stack([cross(b - a, d - a), cross(c - b, a - b), cross(d - c, b - c), cross(a - d, c - d)])

@@ -8,7 +8,8 @@ import pytest
 
 import meshloom
 from meshloom import _core
-from meshloom.structured import block_faces, examples, tfi3d
+from meshloom.examples import tfi as examples
+from meshloom.structured import block_faces, tfi3d
 
 README = Path(__file__).resolve().parents[2] / "README.md"
 
@@ -71,7 +72,8 @@ def test_ctrl_c_stops_a_long_call_cleanly():
 
     script = (
         "import sys\n"
-        "from meshloom.structured import block_faces, examples, tfi3d\n"
+        "from meshloom.examples import tfi as examples\n"
+        "from meshloom.structured import block_faces, tfi3d\n"
         "faces = block_faces(examples.curved_box(161, 161, 161).points)\n"
         "print('ready', flush=True)\n"
         "try:\n"

@@ -27,15 +27,15 @@ from .cgns import cgns_boundary_names, read_cgns, write_cgns
 from .plot3d import read_plot3d, write_plot3d
 from .su2 import su2_markers, write_su2
 from .surfaces import SURFACE_EXTENSIONS, read_surface, read_vtp, write_surface, write_vtp
+from .volumes import VOLUME_EXTENSIONS, read_dicom_series, read_volume, volume_format, write_volume
 from .vtk_structured import read_vtm, read_vts, write_vtm, write_vts
-from ..image.io import read_dicom_series, read_volume, write_volume  # noqa: E402  (volumes: meshloom.image)
 
 __all__ = [
     "read_grid", "write_grid", "register_format", "formats",
     "read_plot3d", "write_plot3d", "read_vts", "write_vts", "read_vtm", "write_vtm",
     "read_airfoil", "write_airfoil",
     "read_cgns", "write_cgns", "cgns_boundary_names", "write_su2", "su2_markers",
-    "read_volume", "write_volume", "read_dicom_series",
+    "read_volume", "write_volume", "read_dicom_series", "volume_format", "VOLUME_EXTENSIONS",
     "read_surface", "write_surface", "read_vtp", "write_vtp", "SURFACE_EXTENSIONS",
 ]
 

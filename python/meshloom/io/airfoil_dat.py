@@ -30,8 +30,8 @@ from pathlib import Path
 import numpy as np
 
 from .._core import InputError
-from ..structured.airfoil import MAX_TE_GAP, SHARP_TOLERANCE, Airfoil, airfoil_from_points
-from ._common import atomic_write, read_bytes
+from ..airfoil.section import MAX_TE_GAP, SHARP_TOLERANCE, Airfoil, airfoil_from_points
+from ..files import atomic_write, read_bytes
 
 __all__ = ["read_airfoil", "write_airfoil", "parse_airfoil_dat"]
 

@@ -28,8 +28,9 @@ import math
 import numpy as np
 
 from .._core import InputError
+from ..files import atomic_write, read_bytes
 from ..structured.grid import StructuredGrid
-from ._common import as_blocks, atomic_write, read_bytes
+from ._blocks import as_blocks
 
 __all__ = ["read_plot3d", "write_plot3d"]
 

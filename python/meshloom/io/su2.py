@@ -34,8 +34,9 @@ import re
 import numpy as np
 
 from .._core import InputError
+from ..files import atomic_write
 from ..structured.multiblock import MultiBlockGrid, face_range
-from ._common import as_blocks, atomic_write
+from ._blocks import as_blocks
 
 __all__ = ["write_su2", "su2_markers", "patch_markers"]
 

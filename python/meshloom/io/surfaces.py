@@ -14,9 +14,9 @@ from xml.etree import ElementTree as ET
 import numpy as np
 
 from .._core import InputError
-from ..surface import TriangleSurface
-from ._common import read_bytes
-from .vtk_structured import _ArrayReader, _data_array, _parse, _write_xml
+from ..files import read_bytes
+from ..surface.triangle_surface import TriangleSurface
+from ._vtk_xml import ArrayReader, data_array, parse_vtk_xml, write_xml
 
 __all__ = ["write_surface", "read_surface", "write_vtp", "read_vtp", "SURFACE_EXTENSIONS"]
 
@@ -69,20 +69,20 @@ def write_vtp(path, surface: TriangleSurface, point_data: dict | None = None, ce
     for tag, arrays in (("PointData", points_data), ("CellData", cells_data)):
         section = ET.SubElement(piece, tag)
         for name, array in arrays.items():
-            _data_array(section, name, array, ascii)
-    _data_array(ET.SubElement(piece, "Points"), "Points", surface.points.astype("<f8"), ascii)
+            data_array(section, name, array, ascii)
+    data_array(ET.SubElement(piece, "Points"), "Points", surface.points.astype("<f8"), ascii)
     polys = ET.SubElement(piece, "Polys")
-    _data_array(polys, "connectivity", surface.triangles.astype("<i8").ravel(), ascii)
-    _data_array(polys, "offsets", np.arange(3, 3 * len(surface.triangles) + 1, 3, dtype="<i8"), ascii)
-    _write_xml(path, root)
+    data_array(polys, "connectivity", surface.triangles.astype("<i8").ravel(), ascii)
+    data_array(polys, "offsets", np.arange(3, 3 * len(surface.triangles) + 1, 3, dtype="<i8"), ascii)
+    write_xml(path, root)
 
 
 def read_vtp(path) -> tuple[TriangleSurface, dict, dict]:
     """(surface, point_data, cell_data) from a VTK XML PolyData file of triangles."""
-    root, appended = _parse(read_bytes(path, "VTK PolyData"), path)
+    root, appended = parse_vtk_xml(read_bytes(path, "VTK PolyData"), path)
     if root.get("type") != "PolyData":
         raise InputError(f"{path}: not a VTK PolyData file (type={root.get('type')!r})")
-    reader = _ArrayReader(root, appended, path)
+    reader = ArrayReader(root, appended, path)
     pieces = root.findall("PolyData/Piece")
     if len(pieces) != 1:
         raise InputError(f"{path}: expected one Piece, found {len(pieces)}")

@@ -17,7 +17,7 @@ from .._core import InputError, MeshingError
 from .grid import StructuredGrid
 from .stretching import check_distribution, uniform
 
-__all__ = ["algebraic_map", "pseudo_rectangular"]
+__all__ = ["algebraic_map"]
 
 Func = Callable[[np.ndarray, np.ndarray], np.ndarray]
 
@@ -76,14 +76,4 @@ def algebraic_map(f1: Func, f2: Func, f3: Func, f4: Func, corners, xi, eta, *, t
                            f"residual {residual.max():.3g}; check that f1..f4 bound the region")
     return StructuredGrid(x, name=name)
 
-
-def pseudo_rectangular(ni: int = 21, nj: int = 21) -> StructuredGrid:
-    """The pseudo-rectangular region of lecture 3.1 (Fig. 3.1.1): 0 <= x <= 0.5 between y = 0 and
-    y = sqrt(1 - x^2), mapped by xi = x / 0.5, eta = y / sqrt(1 - x^2)."""
-    return algebraic_map(
-        lambda x, y: y,                        # AB: y = 0
-        lambda x, y: x - 0.5,                  # BC: x = 0.5
-        lambda x, y: y - np.sqrt(np.clip(1 - x * x, 0, None)),  # CD: the circle
-        lambda x, y: x,                        # DA: x = 0
-        [[0, 0], [0.5, 0], [0.5, np.sqrt(0.75)], [0, 1]], ni, nj, name="pseudo-rectangular")
 

@@ -59,12 +59,6 @@ class StructuredGrid:
             p = p[:, :, None, :]
         return p
 
-    def quality(self):
-        """Per-cell quality fields and their summary (see meshloom.structured.quality)."""
-        from .quality import grid_quality
-
-        return grid_quality(self)
-
     def __repr__(self) -> str:
         shape = " x ".join(str(n) for n in self.index_shape)
         return f"StructuredGrid(name={self.name!r}, {shape} points, dim={self.dim})"

@@ -31,7 +31,7 @@ from ..progress import ProgressArg, progress_callback
 from .grid import StructuredGrid
 from .multiblock import MultiBlockGrid
 
-__all__ = ["GridQuality", "MultiBlockQuality", "grid_quality", "multiblock_quality", "max_growth_along_i",
+__all__ = ["GridQuality", "MultiBlockQuality", "grid_quality", "multiblock_quality", "max_growth_along_i", "wall_offsets",
            "cut_kink"]
 
 
@@ -178,3 +178,15 @@ def cut_kink(points: np.ndarray) -> tuple[float, float]:
     cross = before[..., 0] * after[..., 1] - before[..., 1] * after[..., 0]
     turn = np.degrees(np.abs(np.arctan2(cross, np.einsum("ijk,ijk->ij", before, after))))[:, 1:-1]
     return float(turn[0].max()), float(np.median(turn[1:]))
+
+
+def wall_offsets(wall: np.ndarray, first: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Per point of a wall line ``wall`` and the grid line next to it ``first`` (both float64 (n, 2),
+    point for point): the deviation from 90 degrees of the grid line leaving the wall, in degrees,
+    and the first cell's height, the distance of the point on ``first`` from the wall's tangent
+    (central differences along ``wall``, one-sided at its ends) through the wall point."""
+    tangent = np.gradient(wall, axis=0)
+    off = first - wall
+    cross = tangent[:, 0] * off[:, 1] - tangent[:, 1] * off[:, 0]
+    angle = np.degrees(np.arctan2(np.abs(np.einsum("ij,ij->i", tangent, off)), np.abs(cross)))
+    return angle, np.abs(cross) / np.linalg.norm(tangent, axis=1)

@@ -1,4 +1,4 @@
 """Triangle surfaces: checks (closed, manifold, oriented, Euler characteristic) and conversions."""
-from .mesh import TriangleSurface
+from .triangle_surface import TriangleSurface
 
 __all__ = ["TriangleSurface"]

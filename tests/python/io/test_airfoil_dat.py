@@ -3,8 +3,8 @@ import numpy as np
 import pytest
 
 import meshloom
+from meshloom.airfoil import NacaSection, naca
 from meshloom.io import read_airfoil, write_airfoil
-from meshloom.structured import NacaSection, naca
 
 K = 40  # points per side
 
@@ -31,7 +31,7 @@ def test_selig_round_trip(tmp_path, section):
     assert not a.sharp_te and not a.reversed and a.le_index == farthest_from_te(section)
     assert a.le_index in (K - 2, K - 1)  # camber moves the LE a little off the x = 0 station
     assert a.te_gap == pytest.approx(0.021 * 0.15, abs=1e-12)
-    assert meshloom.structured.read_airfoil(path).points.tolist() == a.points.tolist()
+    assert meshloom.io.read_airfoil(path).points.tolist() == a.points.tolist()
 
 
 def test_lednicer_round_trip(tmp_path, section):

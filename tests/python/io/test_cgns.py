@@ -7,8 +7,10 @@ import pytest
 
 import meshloom
 from meshloom import _core
+from meshloom.examples import tfi as examples
 from meshloom.io import cgns_boundary_names, read_cgns, read_grid, write_cgns, write_grid
-from meshloom.structured import BoundaryPatch, Connection, MultiBlockGrid, StructuredGrid, examples, find_connections
+from meshloom.structured import BoundaryPatch, Connection, MultiBlockGrid, StructuredGrid, find_connections
+
 
 def two_blocks():
     g = examples.two_ellipses(21, 11).points

@@ -6,8 +6,9 @@ import numpy as np
 import pytest
 
 import meshloom
+from meshloom.examples import tfi as examples
 from meshloom.io import su2_markers, write_grid, write_su2
-from meshloom.structured import BoundaryPatch, Connection, MultiBlockGrid, StructuredGrid, examples, find_connections
+from meshloom.structured import BoundaryPatch, Connection, MultiBlockGrid, StructuredGrid, find_connections
 
 
 def read_back(path):

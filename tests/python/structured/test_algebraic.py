@@ -2,7 +2,8 @@ import numpy as np
 import pytest
 
 import meshloom
-from meshloom.structured import algebraic_map, pseudo_rectangular
+from meshloom.examples.algebraic import pseudo_rectangular
+from meshloom.structured import algebraic_map
 
 
 def test_pseudo_rectangular_mesh_of_lecture_3_1(cell_areas):

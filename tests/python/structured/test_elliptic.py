@@ -2,8 +2,9 @@ import numpy as np
 import pytest
 
 import meshloom
-from meshloom.structured import StructuredGrid, elliptic, naca
-from meshloom.structured.airfoil_grids import airfoil_grid
+from meshloom.airfoil import naca
+from meshloom.airfoil.airfoil_grid import airfoil_grid
+from meshloom.structured import StructuredGrid, elliptic
 from meshloom.structured.quality import cut_kink
 
 

@@ -2,8 +2,9 @@ import numpy as np
 import pytest
 
 import meshloom
-from meshloom.structured import StructuredGrid, elliptic_3d, elliptic_examples
-from meshloom.structured.examples import ALL
+from meshloom.examples import elliptic as elliptic_examples
+from meshloom.examples.registry import ALL
+from meshloom.structured import StructuredGrid, elliptic_3d, grid_quality
 
 
 def box(n=(11, 9, 8), wobble=0.0):
@@ -191,11 +192,11 @@ def test_dirichlet_cut_keeps_a_kink_that_the_periodic_cut_removes():
 
 @pytest.mark.parametrize("walls", [dict(), dict(walls="kmin"), dict(walls="kmin", wall_control="hold")])
 def test_grids_with_poles_are_smoothed_with_the_poles_fixed(walls):
-    from meshloom.structured import hyperbolic_examples as hx
+    from meshloom.examples import hyperbolic as hx
 
     g = hx.sphere(32, 17, 17, 1e-2, 1.0)  # hyperbolic_3d through both poles: collapsed corners at the axis
     r = elliptic_3d(g, periodic=(True, False, False), max_iterations=300, **walls)
     p, p0 = r.grid.points, g.points
-    assert r.converged and r.grid.quality().folded == 0
+    assert r.converged and grid_quality(r.grid).folded == 0
     assert np.array_equal(p[:, [0, -1]], p0[:, [0, -1]])  # the poles' lines stay
     assert np.abs(p - p0).max() > 1e-3  # the rest is solved

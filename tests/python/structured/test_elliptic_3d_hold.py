@@ -2,8 +2,9 @@ import numpy as np
 import pytest
 
 import meshloom
-from meshloom.structured import elliptic_3d, elliptic_3d_wall_examples as wx
-from meshloom.structured.hyperbolic_examples import sphere_band
+from meshloom.examples import elliptic_3d_walls as wx
+from meshloom.examples.hyperbolic import sphere_band
+from meshloom.structured import elliptic_3d
 
 _AXIS = {"imin": 0, "jmin": 1, "kmin": 2}
 
@@ -119,12 +120,6 @@ def test_line_turns_measures_a_known_kink_and_a_ring():
     open_ring = wx.line_turns(ring)  # not periodic: the cut's points are the lines' ends
     assert open_ring[0].max() == 0 == open_ring[-1].max()
     np.testing.assert_allclose(open_ring[1:-1], 30, atol=1e-9)
-
-
-def test_plot_hold_cases_writes_a_picture(tmp_path):
-    path = wx.plot_hold_cases(tmp_path / "hold.png", layers=4)
-    assert path.exists() and path.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
-    assert path.stat().st_size > 20_000  # three rows of grid lines, not an empty canvas
 
 
 def test_solved_points_leave_out_the_boundary_and_the_held_layers():

@@ -2,7 +2,8 @@ import numpy as np
 import pytest
 
 import meshloom
-from meshloom.structured import elliptic_3d, elliptic_3d_wall_examples as wx
+from meshloom.examples import elliptic_3d_walls as wx
+from meshloom.structured import elliptic_3d
 
 PERIODIC = (True, False, False)
 HOLD, CONTROL = "hold", "hilgenstock-white"
@@ -136,7 +137,3 @@ def test_bad_wall_modes_raise_input_error(kwargs, words):
         elliptic_3d(wx.twisted_shell(9, 9), **kwargs)
 
 
-def test_plot_mixed_walls_writes_a_picture(tmp_path):
-    path = wx.plot_mixed_walls(tmp_path / "mixed.png")
-    assert path.exists() and path.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
-    assert path.stat().st_size > 20_000  # four panels of grid lines, not an empty canvas

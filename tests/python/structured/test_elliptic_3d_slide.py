@@ -2,7 +2,8 @@ import numpy as np
 import pytest
 
 import meshloom
-from meshloom.structured import elliptic_3d, elliptic_3d_wall_examples as wx
+from meshloom.examples import elliptic_3d_walls as wx
+from meshloom.structured import elliptic_3d
 
 _FACE = {"imin": (0, 0), "imax": (0, -1), "jmin": (1, 0), "jmax": (1, -1), "kmin": (2, 0), "kmax": (2, -1)}
 
@@ -112,11 +113,6 @@ def test_bad_sliding_faces_raise_input_error(sliding, walls, periodic, words):
     p0 = wx.sheared_annulus(9, 5, 4) if periodic[0] else wx.sheared_box(7, 0.3)
     with pytest.raises(meshloom.InputError, match=words):
         elliptic_3d(p0, periodic=periodic, walls=walls, sliding=sliding)
-
-
-def test_plot_sliding_cases_writes_a_png(tmp_path):
-    out = wx.plot_sliding_cases(tmp_path / "sliding.png")
-    assert out.exists() and out.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
 
 
 def test_sliding_edges_keep_their_points_on_the_initial_straight_edges(corner_jacobians):

@@ -2,11 +2,13 @@
 distributions of the boundary faces, whatever the initial interior."""
 import numpy as np
 import pytest
-from hypothesis import given, settings, strategies as st
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 import meshloom
-from meshloom.structured import elliptic_3d, elliptic_examples
-from meshloom.structured.hyperbolic_examples import sphere
+from meshloom.examples import elliptic as elliptic_examples
+from meshloom.examples.hyperbolic import sphere
+from meshloom.structured import elliptic_3d
 from meshloom.structured.stretching import tanh_one_sided
 
 
@@ -103,7 +105,7 @@ def test_unknown_control_is_an_input_error():
 def test_wall_control_on_top_of_the_boundary_control(case, periodic, wall, first, corner_jacobians):
     # Hilgenstock-White corrections act on the Thomas-Middlecoff control as on the initial grid's:
     # lines 45-51 degrees off the wall leave it at 90 with the requested first cell.
-    from meshloom.structured import elliptic_3d_wall_examples as wx
+    from meshloom.examples import elliptic_3d_walls as wx
 
     r = elliptic_3d(getattr(wx, case)(), periodic=periodic, walls=wall, first_cell=first, control="thomas-middlecoff")
     assert r.converged and (corner_jacobians(r.grid.points) > 0).all()

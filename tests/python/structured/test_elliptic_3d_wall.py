@@ -2,7 +2,8 @@ import numpy as np
 import pytest
 
 import meshloom
-from meshloom.structured import elliptic_3d, elliptic_3d_wall_examples as wx
+from meshloom.examples import elliptic_3d_walls as wx
+from meshloom.structured import elliptic_3d
 
 
 @pytest.mark.parametrize("name", sorted(wx.CASES))
@@ -106,12 +107,6 @@ def test_bad_wall_options_raise_input_error():
     box = np.stack(np.meshgrid(u, v, v, indexing="ij"), axis=-1)
     with pytest.raises(meshloom.InputError, match="face min k has no wall point"):
         elliptic_3d(box, walls={"kmin", "imin"})
-
-
-def test_plot_wall_cases_writes_a_picture(tmp_path):
-    path = wx.plot_wall_cases(tmp_path / "wall.png", layers=4)
-    assert path.exists() and path.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
-    assert path.stat().st_size > 20_000  # three rows of grid lines, not an empty canvas
 
 
 def test_first_cells_measures_a_known_lean():

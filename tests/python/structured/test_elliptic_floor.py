@@ -6,8 +6,9 @@ import re
 import numpy as np
 import pytest
 
-from meshloom.structured import cascade_grid, naca
-from meshloom.structured.airfoil_grids import airfoil_grid
+from meshloom.airfoil import naca
+from meshloom.airfoil.airfoil_grid import airfoil_grid
+from meshloom.cascade import cascade_grid
 from meshloom.structured.elliptic import floor_note, residual_floor
 
 EPS = np.finfo(float).eps

@@ -4,8 +4,9 @@ step that reverses the last one now moves the first line by at most half its hei
 import numpy as np
 import pytest
 
-from meshloom.structured import elliptic, naca
-from meshloom.structured.airfoil_grids import airfoil_grid
+from meshloom.airfoil import naca
+from meshloom.airfoil.airfoil_grid import airfoil_grid
+from meshloom.structured import elliptic
 
 FIRST_CELL = 1.04e-5
 

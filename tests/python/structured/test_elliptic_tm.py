@@ -1,11 +1,15 @@
 """Thomas-Middlecoff interior control on C-grids (issue 3) and the CLI's --interior-control."""
+import importlib
+
 import numpy as np
 import pytest
 
 from meshloom.cli import main
 from meshloom.structured import elliptic
-from meshloom.structured import airfoil_grids
 from meshloom.structured.hyperbolic import hyperbolic
+
+# the module: the package's name airfoil_grid is the function
+airfoil_grids = importlib.import_module("meshloom.airfoil.airfoil_grid")
 
 NW = 12  # points per wake half
 

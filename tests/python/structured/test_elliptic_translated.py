@@ -1,7 +1,8 @@
 """elliptic(): translated periodic pairs with index offsets and wall control on j = nj - 1."""
 import numpy as np
 import pytest
-from hypothesis import given, settings, strategies as st
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 import meshloom
 from meshloom.structured.elliptic import elliptic

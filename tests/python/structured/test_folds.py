@@ -3,8 +3,8 @@ import pytest
 
 import meshloom
 from meshloom.structured.folds import check_unfolded, fold_count, folded_cells, folded_mask
-from meshloom.structured.quality import grid_quality
 from meshloom.structured.grid import StructuredGrid
+from meshloom.structured.quality import grid_quality
 
 
 def block(nx=4, ny=3):

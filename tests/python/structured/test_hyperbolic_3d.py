@@ -4,8 +4,8 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 import meshloom
-from meshloom.structured import StructuredGrid, hyperbolic_3d, layer_distances
-from meshloom.structured import hyperbolic_examples as hx
+from meshloom.examples import hyperbolic as hx
+from meshloom.structured import StructuredGrid, grid_quality, hyperbolic_3d, layer_distances
 
 
 def wall_angle_deg(p):
@@ -116,7 +116,7 @@ def test_whole_sphere_marches_through_its_poles(hex_jacobians):
     d = layer_distances(41, 1e-3, 2.0)
     g = hx.sphere(64, 33, 41, 1e-3, 2.0)
     p = g.points
-    assert p.shape == (65, 33, 41, 3) and hex_jacobians(p).min() > 0 and g.quality().folded == 0
+    assert p.shape == (65, 33, 41, 3) and hex_jacobians(p).min() > 0 and grid_quality(g).folded == 0
     # Each pole stays one point, on the axis, at exactly each layer distance.
     for j, sign in ((0, -1.0), (-1, 1.0)):
         assert np.abs(p[:, j] - p[:1, j]).max() == 0.0
@@ -206,7 +206,7 @@ def test_ellipsoid_poles_march_unfolded_on_the_axis(a, b, c):
     """An ellipsoid's poles on the z axis: by the surface's mirror symmetries they stay on it."""
     s = hx.sphere_surface(48, 25) * np.array([a, b, c])
     g = hyperbolic_3d(s, layer_distances(31, 1e-3, 2.0), periodic=(True, False))
-    assert g.quality().folded == 0
+    assert grid_quality(g).folded == 0
     assert np.abs(g.points[0, [0, -1], :, :2]).max() < 1e-9 * max(a, b, c)
 
 
@@ -280,7 +280,7 @@ def test_bad_input():
 def test_examples_registry_and_cli(tmp_path, corner_jacobians):
     from meshloom import io
     from meshloom.cli import main
-    from meshloom.structured.examples import ALL
+    from meshloom.examples.registry import ALL
 
     assert ALL["sphere-band"] is hx.sphere_band and ALL["wing"] is hx.wing and ALL["sphere"] is hx.sphere
     assert ALL["ogive-body"] is hx.ogive_body

@@ -2,7 +2,8 @@ import numpy as np
 import pytest
 
 import meshloom
-from meshloom.structured import BoundaryPatch, Connection, MultiBlockGrid, StructuredGrid, examples, find_connections
+from meshloom.examples import tfi as examples
+from meshloom.structured import BoundaryPatch, Connection, MultiBlockGrid, StructuredGrid, find_connections
 
 
 def split(points, at):

@@ -8,8 +8,8 @@ from hypothesis import strategies as st
 
 import meshloom
 from meshloom._core import structured as _core
-from meshloom.structured import (MultiBlockGrid, StructuredGrid, examples, grid_quality,
-                                 multiblock_quality)
+from meshloom.examples import tfi as examples
+from meshloom.structured import MultiBlockGrid, StructuredGrid, grid_quality, multiblock_quality
 
 FIELDS_2D = ["jacobian", "min_corner_jacobian", "skewness", "max_angle_deviation_deg", "aspect_ratio",
              "stretch_i", "stretch_j"]
@@ -161,7 +161,7 @@ def test_swapped_points_are_folded():
 
 def test_tfi_triangle_is_not_folded():
     grid = examples.triangle(21, 16)
-    q = grid.quality()
+    q = grid_quality(grid)
     assert q.folded == 0
     assert q.summary["nonpositive_corner_jacobians"] == 20  # the top row, next to the apex
     assert np.all(q.fields["min_corner_jacobian"][:, -1] == 0)

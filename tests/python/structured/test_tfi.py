@@ -4,7 +4,8 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 import meshloom
-from meshloom.structured import examples, grid_sides, block_faces, tfi, tfi3d
+from meshloom.examples import tfi as examples
+from meshloom.structured import block_faces, grid_sides, tfi, tfi3d
 from meshloom.structured.stretching import tanh_one_sided, uniform
 
 

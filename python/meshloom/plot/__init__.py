@@ -1,0 +1,9 @@
+"""Pictures written as PNG files without a display: structured grids coloured by quality and
+cascade passages (grids), maximum-intensity projections and rendered surfaces (image), and the
+figure pieces several pictures share (sections)."""
+from .grids import DEFAULT_METRIC, leading_edge_box, plot_cascade, plot_grids
+from .image import plot_mip, render_surface
+from .sections import draw_section, save_figure
+
+__all__ = ["plot_grids", "plot_cascade", "leading_edge_box", "DEFAULT_METRIC", "plot_mip", "render_surface",
+           "draw_section", "save_figure"]
