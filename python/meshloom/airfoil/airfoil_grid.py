@@ -36,12 +36,12 @@ from ..structured.quality import grid_quality, max_growth_along_i, wall_offsets
 from ..structured.stretching import tanh_one_sided
 from ..structured.successive_layers import successive_layers
 from .base_block import BASE_GROWTH, base_interface_size_ratio, base_points_for, clustered_base, with_base_block
-from .farfield_reach import REACHED, march_to_farfield
+from .farfield_reach import REACHED, march_to_farfield, nearest_distances
 from .h_grid import elliptic_h_blocks, h_grid
 from .section import Airfoil, growth_ratio, redistribute, usual_te_spacing
 from .wall_spacing import check_first_cell_resolved, points_for_growth
 
-__all__ = ["AirfoilGrid", "airfoil_grid", "nearest_distances", "TOPOLOGIES", "METHODS"]
+__all__ = ["AirfoilGrid", "airfoil_grid", "TOPOLOGIES", "METHODS"]
 
 TOPOLOGIES = ("C", "O", "H")
 METHODS = ("hyperbolic", "elliptic", "layers")
@@ -194,19 +194,6 @@ class AirfoilGrid:
             cells = {i0 - 1, i0, i1 - 1, i1}
             out.setdefault(n, []).extend(sorted(c for c in cells if 0 <= c < size))
         return out
-
-
-def nearest_distances(points: np.ndarray, queries: np.ndarray) -> np.ndarray:
-    """Per point of ``queries`` (float64 (m, 2)) the distance to the nearest of ``points`` (float64
-    (n, 2)), exact: all pairs, in chunks of about 4M. A KD-tree (scipy.spatial) answers the same,
-    but importing it took 0.34 s in a fresh process, 20 times the hyperbolic C-grid it served
-    (NACA 0012, 350 x 100: 17 ms); all pairs of its 201 contour and 350 outer points take ~1 ms."""
-    out = np.empty(len(queries))
-    step = max(1, (1 << 22) // max(1, len(points)))
-    for a in range(0, len(queries), step):
-        d = queries[a:a + step, None, :] - points[None, :, :]
-        out[a:a + step] = np.sqrt(np.einsum("ijk,ijk->ij", d, d).min(axis=1))
-    return out
 
 
 def _patch_points(multi: MultiBlockGrid, patch: BoundaryPatch) -> np.ndarray:

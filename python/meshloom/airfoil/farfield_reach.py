@@ -8,15 +8,18 @@ grid is marched again toward a farther distance, found from the measured shortfa
 stays what the march function makes it: it re-solves its layers from the first cell to the new
 distance. A stronger catch-up in the solver (the lagging lines' gain allowed up to 4 instead of
 1.5) was tried first: it folded NACA 2412 blunt O 350 x 31 at layer 24 and 23012 C 250 x 31 at 30.
+``nearest_distances`` measures the reach: each outer point's distance from the nearest contour point.
 """
 from __future__ import annotations
 
 from dataclasses import dataclass
 from typing import Any, Callable
 
+import numpy as np
+
 from .._core import InputError, MeshingError
 
-__all__ = ["Reach", "march_to_farfield", "REACHED"]
+__all__ = ["Reach", "march_to_farfield", "nearest_distances", "REACHED"]
 
 REACHED = 0.99  # the nearest outer point is at the farfield from this fraction of it
 
@@ -69,3 +72,16 @@ def march_to_farfield(march: Callable[[float], Any], farfield: float, nearest: C
             break
         best = Reach(grid, aim, reached, n, best.first)
     return best
+
+
+def nearest_distances(points: np.ndarray, queries: np.ndarray) -> np.ndarray:
+    """Per point of ``queries`` (float64 (m, 2)) the distance to the nearest of ``points`` (float64
+    (n, 2)), exact: all pairs, in chunks of about 4M. A KD-tree (scipy.spatial) answers the same,
+    but importing it took 0.34 s in a fresh process, 20 times the hyperbolic C-grid it served
+    (NACA 0012, 350 x 100: 17 ms); all pairs of its 201 contour and 350 outer points take ~1 ms."""
+    out = np.empty(len(queries))
+    step = max(1, (1 << 22) // max(1, len(points)))
+    for a in range(0, len(queries), step):
+        d = queries[a:a + step, None, :] - points[None, :, :]
+        out[a:a + step] = np.sqrt(np.einsum("ijk,ijk->ij", d, d).min(axis=1))
+    return out

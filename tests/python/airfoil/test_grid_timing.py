@@ -6,7 +6,7 @@ import sys
 import numpy as np
 import pytest
 
-from meshloom.airfoil.airfoil_grid import nearest_distances
+from meshloom.airfoil.farfield_reach import nearest_distances
 
 
 def test_nearest_distances_is_exact_against_a_kd_tree():
