@@ -39,6 +39,7 @@ from .base_block import BASE_GROWTH, base_interface_size_ratio, base_points_for,
 from .farfield_reach import REACHED, march_to_farfield, nearest_distances
 from .h_grid import elliptic_h_blocks, h_grid
 from .section import Airfoil, growth_ratio, redistribute, usual_te_spacing
+from .surface_spacing import unramped_note, usual_le_spacing
 from .wall_spacing import check_first_cell_resolved, points_for_growth
 
 __all__ = ["AirfoilGrid", "airfoil_grid", "TOPOLOGIES", "METHODS"]
@@ -259,26 +260,6 @@ def _layers(curve: np.ndarray, nj: int, first_cell: float, farfield: float, clos
     return StructuredGrid(np.concatenate([near, outer[:, 1:]], axis=1), name=name, metadata={"layers": k})
 
 
-def _le_spacing(n: int, airfoil: Airfoil) -> float:
-    """A leading-edge spacing (chords) that suits n surface points: about a fifth of uniform, and at
-    most 0.6 nose radii, so that the surface turns by at most ~35 degrees per point at the nose. At
-    0.4 / n a thin section's nose was a corner: NACA 0004 on 120 points turned by 74 degrees there
-    (more than the 60 that leaves a point out of the elliptic wall control) and its elliptic O-grid
-    folded at the nose; 0012 keeps 0.4 / n down to n = 42."""
-    return min(0.4 / n, 0.6 * airfoil.nose_radius / airfoil.chord)
-
-
-def _unramped_note(notes: list[str], te_growth, te_spacing: float, blend_spacing: float) -> None:
-    """A te_growth the user gave that grades nothing: the TE spacing is not below the blend spacing."""
-    if te_growth is not None and te_spacing >= blend_spacing:
-        notes.append(f"te_growth {te_growth:g} has no effect: the trailing-edge spacing {te_spacing:.3g} chords is not "
-                     f"below the usual one it would grow to ({blend_spacing:.3g}); give a smaller te_spacing")
-
-
-def _te_spacing(n: int) -> float:
-    return usual_te_spacing(n)
-
-
 def airfoil_grid(airfoil: Airfoil, topology: str = "C", ni: int = 350, nj: int | None = None, first_cell: float = 1e-5,
                  farfield: float = 15.0, method: str = "hyperbolic", wake_points: int | None = None,
                  le_spacing: float | None = None, te_spacing: float | None = None, dissipation: float = 0.4,
@@ -470,7 +451,7 @@ def _airfoil_grid(airfoil: Airfoil, topology: str, ni: int, nj: int, first_cell:
 
         n_side = ni // 2
         blocks, walls, h_notes = h_grid(airfoil, ni, nj, first_cell, farfield,
-                                        le_spacing or _le_spacing(n_side, airfoil), te_spacing or 0.8 / n_side,
+                                        le_spacing or usual_le_spacing(n_side, airfoil), te_spacing or 0.8 / n_side,
                                         progress=progress)
         notes += h_notes
         if method == "elliptic":
@@ -503,17 +484,17 @@ def _airfoil_grid(airfoil: Airfoil, topology: str, ni: int, nj: int, first_cell:
         # grows by BASE_GROWTH up to the usual TE spacing, and the usual tanh runs on from there:
         # without that ramp the tanh from the first cell left the mid-chord spacing 0.028 chords
         # (0.014 with the usual TE spacing; 0.0205 with the ramp, which takes 32 points a side).
-        te = te_spacing or (_te_spacing(n_surf) if airfoil.sharp_te else first_cell)
+        te = te_spacing or (usual_te_spacing(n_surf) if airfoil.sharp_te else first_cell)
         growth = te_growth
         if growth is None and not airfoil.sharp_te and not te_spacing:
             growth = BASE_GROWTH
-        le = le_spacing or _le_spacing(n_surf, airfoil)
+        le = le_spacing or usual_le_spacing(n_surf, airfoil)
         # The base block's points across the base come from base_across, not redistribute's.
         n_base = None if airfoil.sharp_te else 2
-        _unramped_note(notes, te_growth, te, _te_spacing(n_surf))
+        unramped_note(notes, te_growth, te, usual_te_spacing(n_surf))
         try:
             foil = redistribute(airfoil, n_surf, le, te, n_base, te_growth=growth,
-                                te_blend_spacing=None if growth is None else _te_spacing(n_surf))
+                                te_blend_spacing=None if growth is None else usual_te_spacing(n_surf))
         except InputError as error:
             if te_growth is not None:
                 raise
@@ -547,10 +528,10 @@ def _airfoil_grid(airfoil: Airfoil, topology: str, ni: int, nj: int, first_cell:
                          f"edge, clustered from both corners with the first cell across the base and along the wake")
     else:
         if airfoil.sharp_te:
-            te = te_spacing or _te_spacing(ni)
-            _unramped_note(notes, te_growth, te, _te_spacing(ni))
-            foil = redistribute(airfoil, ni, le_spacing or _le_spacing(ni, airfoil), te,
-                                te_growth=te_growth, te_blend_spacing=None if te_growth is None else _te_spacing(ni))
+            te = te_spacing or usual_te_spacing(ni)
+            unramped_note(notes, te_growth, te, usual_te_spacing(ni))
+            foil = redistribute(airfoil, ni, le_spacing or usual_le_spacing(ni, airfoil), te, te_growth=te_growth,
+                                te_blend_spacing=None if te_growth is None else usual_te_spacing(ni))
             loop = foil.points[::-1][:-1]  # clockwise; a closed loop does not repeat its first point
             # The marching treats the TE as a convex corner (hyperbolic.hpp): its line leaves along
             # the bisector with the requested spacing, but the wall meets it at nearly 180 degrees.
@@ -558,12 +539,13 @@ def _airfoil_grid(airfoil: Airfoil, topology: str, ni: int, nj: int, first_cell:
                          "the trailing edge are skewed by about 90 deg minus half the trailing-edge angle); "
                          "a C-grid fits better")
         else:
-            te = te_spacing or _te_spacing(ni)
+            te = te_spacing or usual_te_spacing(ni)
             n_base = _base_points(airfoil, te)
             n_surf = ni + 1 - n_base
-            _unramped_note(notes, te_growth, te, _te_spacing(n_surf))
-            foil = redistribute(airfoil, n_surf, le_spacing or _le_spacing(n_surf, airfoil), te, n_base,
-                                te_growth=te_growth, te_blend_spacing=None if te_growth is None else _te_spacing(n_surf))
+            unramped_note(notes, te_growth, te, usual_te_spacing(n_surf))
+            foil = redistribute(airfoil, n_surf, le_spacing or usual_le_spacing(n_surf, airfoil), te, n_base,
+                                te_growth=te_growth,
+                                te_blend_spacing=None if te_growth is None else usual_te_spacing(n_surf))
             # Clockwise: lower TE -> LE -> upper TE, then down the base (its corners are on the surface).
             loop = np.vstack([foil.points[::-1], foil.base[::-1][1:-1]])
             # The base's corners end wall ranges, so that the report leaves them out as edges: the
