@@ -30,14 +30,13 @@ from ..progress import prepare as prepare_progress
 from ..structured.elliptic import INTERIOR_CONTROLS, elliptic, floor_note
 from ..structured.folds import check_unfolded, folded_mask
 from ..structured.grid import StructuredGrid
-from ..structured.hyperbolic import hyperbolic, layer_distances
 from ..structured.multiblock import BoundaryPatch, Connection, MultiBlockGrid, face_points, face_range
 from ..structured.quality import grid_quality, max_growth_along_i, wall_offsets
 from ..structured.stretching import tanh_one_sided
-from ..structured.successive_layers import successive_layers
 from .base_block import BASE_GROWTH, base_interface_size_ratio, base_points_for, clustered_base, with_base_block
-from .farfield_reach import REACHED, march_to_farfield, nearest_distances
+from .farfield_reach import REACHED, nearest_distances
 from .h_grid import elliptic_h_blocks, h_grid
+from .marching import march
 from .section import Airfoil, growth_ratio, redistribute, usual_te_spacing
 from .surface_spacing import unramped_note, usual_le_spacing
 from .wall_spacing import check_first_cell_resolved, points_for_growth
@@ -209,57 +208,6 @@ def _wake(te: np.ndarray, first: float, length: float, n: int) -> np.ndarray:
     return np.stack([te[0] + s, np.full(n, te[1])], axis=-1)
 
 
-def layer_exponent(first_cell: float, distance: float, layers: int) -> float:
-    """The s of eq. 3.3.1 (delta_i = L (1 - exp(s i/N)) / (1 - exp(s))) whose first layer is
-    ``first_cell`` high when the last one is ``distance`` away: s > 0 clusters toward the wall."""
-    ratio = first_cell / distance
-    if not 0 < ratio < 1 / layers:
-        raise InputError(f"a first layer of {first_cell:g} in {layers} layers to {distance:g} needs clustering "
-                         "toward the wall: the first layer must be thinner than the uniform one")
-    first = lambda s: np.expm1(s / layers) / np.expm1(s)  # noqa: E731 (falls from 1/N at s -> 0 to 0)
-    lo, hi = 1e-9, 1.0
-    while first(hi) > ratio:
-        hi *= 2
-    for _ in range(200):  # bisection: monotone and cheap, exact to rounding
-        mid = 0.5 * (lo + hi)
-        lo, hi = (mid, hi) if first(mid) > ratio else (lo, mid)
-    return 0.5 * (lo + hi)
-
-
-def _layers(curve: np.ndarray, nj: int, first_cell: float, farfield: float, closed: bool, progress,
-            name: str, notes: list[str]) -> StructuredGrid:
-    """Successive layers (lecture 3.3) over ``curve`` with the wall spacing and farfield of the
-    request: layer distances of eq. 3.3.1 with L = farfield, N = nj - 1 and s from the first cell.
-
-    The lecture's marching is explicit: once a layer is thicker than the curve's edges are long,
-    lines at the concave trailing-edge corners cross within a few layers (NACA 0012, 350 x 100,
-    first cell 1e-5, farfield 15 folded at layers 47-76 for every epsilon, damping, corner and
-    trailing-edge spacing tried). So the layers are marched while they are thinner than half the
-    shortest wall edge (the boundary layer, where the cells are what the lecture builds) and the
-    hyperbolic solver continues from the last layer through the same distances to the farfield.
-    epsilon = 1 (cell areas from the current base curve) keeps the layer heights those of eq. 3.3.1
-    around the leading edge, so the distances continue without a jump where the solvers meet."""
-    layers = nj - 1
-    s = layer_exponent(first_cell, farfield, layers)
-    delta = farfield * np.expm1(s * np.arange(layers + 1) / layers) / np.expm1(s)
-    shortest = float(np.min(np.linalg.norm(np.diff(curve, axis=0), axis=1)))
-    k = int(max(1, min(layers, np.count_nonzero(np.diff(delta) <= 0.5 * shortest))))
-    # The first k distances of eq. 3.3.1 are eq. 3.3.1 again, with L = delta_k and s k / N.
-    near = successive_layers(curve, float(delta[k]), k, s * k / layers, epsilon=1.0, damping=5, closed=closed,
-                             progress=progress, name=name).points
-    if k == layers:
-        return StructuredGrid(near, name=name, metadata={"layers": k})
-    last = near[:-1, -1] if closed else near[:, -1]
-    rest = delta[k + 1:] - delta[k]
-    if closed:
-        outer = hyperbolic(last, rest, periodic=True, progress=progress).points
-    else:
-        outer = hyperbolic(last, rest, ends=("constant-x", "constant-x"), progress=progress).points
-    notes.append(f"successive layers for the first {k} of {layers} layers (to {delta[k]:.3g} from the wall, "
-                 "while layers are thinner than half the shortest wall edge), hyperbolic marching beyond")
-    return StructuredGrid(np.concatenate([near, outer[:, 1:]], axis=1), name=name, metadata={"layers": k})
-
-
 def airfoil_grid(airfoil: Airfoil, topology: str = "C", ni: int = 350, nj: int | None = None, first_cell: float = 1e-5,
                  farfield: float = 15.0, method: str = "hyperbolic", wake_points: int | None = None,
                  le_spacing: float | None = None, te_spacing: float | None = None, dissipation: float = 0.4,
@@ -408,41 +356,7 @@ def _airfoil_grid(airfoil: Airfoil, topology: str, ni: int, nj: int, first_cell:
     prepare_progress(progress)
     start = time.perf_counter()  # the grid's work only: no imports below it
     blocks, walls = None, None
-    uncorrected: list[tuple[StructuredGrid, str]] = []  # the march to the farfield and the note, if corrected
-    marched_to = None
-
-    def march(curve: np.ndarray, closed: bool, name: str, wake_cut: int | None = None) -> StructuredGrid:
-        """The grid marched from ``curve`` whose outer boundary reaches the farfield (farfield_reach)."""
-        nonlocal marched_to
-
-        def to(far: float) -> tuple[StructuredGrid, list[str]]:  # far in chords
-            own: list[str] = []  # the layers' notes of this march only
-            if wake_cut is not None:
-                grid = _layers_over_wake_cut(curve, wake_cut, nj, first_cell * chord, far * chord, progress, name,
-                                             own)
-            elif method == "layers":
-                grid = _layers(curve, nj, first_cell * chord, far * chord, closed, progress, name, own)
-            else:
-                distances = layer_distances(nj, first_cell * chord, far * chord)
-                ends = dict(periodic=True) if closed else dict(ends=("constant-x", "constant-x"))
-                grid = hyperbolic(curve, distances, dissipation=dissipation, progress=progress, name=name, **ends)
-            if far != farfield:  # a correction with a dart is a fold: the march before it is kept
-                check_unfolded(grid.points, f"{topology}-grid marched to {far:.3g} chords", "the march before is kept")
-            return grid, own
-
-        reach = march_to_farfield(to, farfield,
-                                  lambda built: nearest_distances(airfoil.points, built[0].points[:, -1]).min() / chord)
-        grid, own = reach.grid
-        notes.extend(own)
-        if reach.passes:
-            notes.append(f"marched to {reach.aimed:.3g} chords so that the outer boundary reaches the farfield at "
-                         f"its nearest ({reach.passes} corrective march{'es' if reach.passes > 1 else ''}): the "
-                         "marching falls short where its lines fan out")
-            uncorrected.append((reach.first[0], notes[-1]))
-        if reach.stopped:
-            notes.append(f"farfield correction stopped: {reach.stopped}")
-        marched_to = reach.aimed
-        return grid
+    marched = None  # C and O: the march to the farfield (marching.Marched)
 
     if topology == "H":
         if te_growth is not None:
@@ -517,7 +431,9 @@ def _airfoil_grid(airfoil: Airfoil, topology: str, ni: int, nj: int, first_cell:
         upper_wake = _wake(surface[-1], te_ds, x_out - surface[-1, 0], n_wake)
         curve = np.vstack([lower_wake[::-1][:-1], surface, upper_wake[1:]])
         name = f"{airfoil.name or 'airfoil'}-C"
-        grid = march(curve, False, name, n_wake if method == "layers" and airfoil.sharp_te else None)
+        marched = march(curve, "C", name, airfoil, nj, first_cell, farfield, method == "layers", dissipation, progress,
+                        notes, wake_cut=n_wake if airfoil.sharp_te else None)
+        grid = marched.grid
         wall = (n_wake - 1, n_wake - 1 + n_surf - 1)
         cuts = [((0, n_wake - 1), (ni - 1, ni - n_wake))] if airfoil.sharp_te else []
         if not airfoil.sharp_te:
@@ -552,9 +468,9 @@ def _airfoil_grid(airfoil: Airfoil, topology: str, ni: int, nj: int, first_cell:
             # wall tangent there is no tangent, and the corner line's height read across it was
             # 1.29 times the first cell (NACA 6409, 121 x 31, 1e-3).
             walls = [(0, "jmin", (0, n_surf - 1)), (0, "jmin", (n_surf - 1, len(loop)))]
-        # Successive layers take the closed loop with its first point repeated (the seam line).
-        curve = np.vstack([loop, loop[:1]]) if method == "layers" else loop
-        grid = march(curve, True, f"{airfoil.name or 'airfoil'}-O")
+        marched = march(loop, "O", f"{airfoil.name or 'airfoil'}-O", airfoil, nj, first_cell, farfield, method == "layers",
+                        dissipation, progress, notes)
+        grid = marched.grid
         wall = (0, len(loop))
         cuts = [((0, 0), (len(loop), len(loop)))]  # the first and last i-lines
     if method == "elliptic" and topology != "H":
@@ -585,13 +501,13 @@ def _airfoil_grid(airfoil: Airfoil, topology: str, ni: int, nj: int, first_cell:
         except MeshingError:
             # The grid marched farther can fold where the one marched to the farfield itself
             # solves (NACA 6409 blunt O 121 x 31, first cell 1e-3, farfield 5: 5.58 folded).
-            if not uncorrected:
+            if marched.uncorrected is None:
                 raise
-            grid, corrected = uncorrected[0]
-            notes.remove(corrected)
-            notes.append(f"elliptic: the grid marched to {marched_to:.3g} chords (to reach the farfield at its "
+            grid = marched.uncorrected
+            notes.remove(marched.correction_note)
+            notes.append(f"elliptic: the grid marched to {marched.marched_to:.3g} chords (to reach the farfield at its "
                          f"nearest) folds in the solve; solved on the grid marched to {farfield:g} chords")
-            marched_to = farfield
+            marched.marched_to = farfield
             solved = solve(grid)
         if not solved.converged:
             notes.append(f"elliptic solve stopped at residual {solved.residual:.2e} after {solved.iterations} "
@@ -610,7 +526,7 @@ def _airfoil_grid(airfoil: Airfoil, topology: str, ni: int, nj: int, first_cell:
                        "try a smaller first_cell (below the surface spacing), more points or another topology")
     seconds = time.perf_counter() - start
     result = AirfoilGrid(grid, airfoil, topology, method, first_cell, farfield, wall, cuts, seconds, notes,
-                         blocks, walls, marched_to)
+                         blocks, walls, None if marched is None else marched.marched_to)
     # march() corrects the shortfall of the marching where its lines fan out; one that remains
     # (a correction folded, or came no nearer) is said, with how much is missing.
     nearest = float(result.farfield_distances().min()) / chord
@@ -637,19 +553,3 @@ def _elliptic_advice(topology: str, interior_control: str = "initial"):
 
 def _base_points(airfoil: Airfoil, te_spacing: float) -> int:
     return base_points_for(airfoil.te_gap / airfoil.chord, te_spacing)
-
-
-def _layers_over_wake_cut(curve: np.ndarray, n_wake: int, nj: int, first: float, far: float, progress,
-                          name: str, notes: list[str]) -> StructuredGrid:
-    """Successive layers over a C curve whose two wake halves coincide (the wake cut). The lecture's
-    marching needs a curve that does not touch itself, so the halves are moved apart by a
-    hair (1e-9 of the farfield distance, far below any first cell), marched, and the j = 0 line is
-    put back on the cut: the wall line is exact and the cut coincides point for point."""
-    gap = 1e-9 * far
-    moved = curve.copy()
-    moved[:n_wake, 1] -= gap      # the lower wake and the trailing edge as the lower surface's end
-    moved[-n_wake:, 1] += gap
-    grid = _layers(moved, nj, first, far, False, progress, name, notes)
-    points = grid.points.copy()
-    points[:, 0] = curve
-    return StructuredGrid(points, name=name, metadata=grid.metadata)

@@ -6,7 +6,8 @@ import pytest
 
 import meshloom
 from meshloom.airfoil import naca
-from meshloom.airfoil.airfoil_grid import airfoil_grid, layer_exponent
+from meshloom.airfoil.airfoil_grid import airfoil_grid
+from meshloom.airfoil.marching import layer_exponent
 
 from conftest import corner_cross_products
 
