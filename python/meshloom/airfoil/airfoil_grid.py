@@ -19,7 +19,6 @@ from __future__ import annotations
 
 import math
 import time
-from contextlib import contextmanager
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -27,13 +26,14 @@ import numpy as np
 from .._arrays import integer_at_least, non_negative_number, positive_number
 from .._core import InputError, MeshingError
 from ..progress import prepare as prepare_progress
-from ..structured.elliptic import INTERIOR_CONTROLS, elliptic, floor_note
+from ..structured.elliptic import INTERIOR_CONTROLS, floor_note
 from ..structured.folds import check_unfolded, folded_mask
 from ..structured.grid import StructuredGrid
 from ..structured.multiblock import BoundaryPatch, Connection, MultiBlockGrid, face_points, face_range
 from ..structured.quality import grid_quality, max_growth_along_i, wall_offsets
 from ..structured.stretching import tanh_one_sided
 from .base_block import BASE_GROWTH, base_interface_size_ratio, base_points_for, clustered_base, with_base_block
+from .elliptic_smoothing import elliptic_advice, smooth_marched
 from .farfield_reach import REACHED, nearest_distances
 from .h_grid import elliptic_h_blocks, h_grid
 from .marching import march
@@ -373,7 +373,7 @@ def _airfoil_grid(airfoil: Airfoil, topology: str, ni: int, nj: int, first_cell:
                 raise InputError(f"interior_control '{interior_control}' applies to C- and O-grids: an H block is "
                                  "solved with its TFI grid's own control functions")
 
-            with _elliptic_advice("H"):
+            with elliptic_advice("H"):
                 blocks, h_notes = elliptic_h_blocks(blocks, walls, first_cell * airfoil.chord, tolerance=tolerance,
                                                     max_iterations=max_iterations, progress=progress)
             notes += h_notes
@@ -474,9 +474,7 @@ def _airfoil_grid(airfoil: Airfoil, topology: str, ni: int, nj: int, first_cell:
         wall = (0, len(loop))
         cuts = [((0, 0), (len(loop), len(loop)))]  # the first and last i-lines
     if method == "elliptic" and topology != "H":
-        # Hilgenstock-White wall control brings the lines to 90 degrees and the first cell to the
-        # request; the cut is solved through. Around a blunt TE the wake lines border the base
-        # block: they stay where they are (no cut).
+        # Around a blunt TE the wake lines border the base block: they stay where they are (no cut).
         wake_cut = cuts[0][0][1] + 1 if topology == "C" and cuts else 0
         # An O-grid's branch cut from a sharp trailing edge leaves a singular corner: solved through,
         # the corner line is pulled into the edge and folds its cells; it is held on the edge's
@@ -484,37 +482,9 @@ def _airfoil_grid(airfoil: Airfoil, topology: str, ni: int, nj: int, first_cell:
         held_cut = topology == "O" and airfoil.sharp_te
         if held_cut:
             notes.append("elliptic: the branch cut from the sharp trailing edge is held on the edge's bisector")
-        # The marched lines all carry the same layer distances, so Q varies along xi only by the
-        # wall's curvature, a real term: smoothing it along xi moved the first lines at thin noses.
-        # P is smoothed along eta. Over NACA 0004-23012 O/C at 120x40-350x100 and first cells 1e-5 -
-        # 1e-3 (90 grids): 90 converge unfolded (89 with Q smoothed too: 0004 O 200x60 at 1e-4
-        # folded), the coarse grids less skewed (0012 C 120x40 at 1e-5: 38 against 51 degrees).
-        def solve(initial: StructuredGrid):
-            with _elliptic_advice(topology, interior_control):
-                return elliptic(initial, periodic_i=topology == "O", wake_points=wake_cut,
-                                first_cell=first_cell * chord, interior_control=interior_control,
-                                periodic_cut=not held_cut, smoothing_passes=(5, 0), tolerance=tolerance,
-                                max_iterations=max_iterations, progress=progress)
-
-        try:
-            solved = solve(grid)
-        except MeshingError:
-            # The grid marched farther can fold where the one marched to the farfield itself
-            # solves (NACA 6409 blunt O 121 x 31, first cell 1e-3, farfield 5: 5.58 folded).
-            if marched.uncorrected is None:
-                raise
-            grid = marched.uncorrected
-            notes.remove(marched.correction_note)
-            notes.append(f"elliptic: the grid marched to {marched.marched_to:.3g} chords (to reach the farfield at its "
-                         f"nearest) folds in the solve; solved on the grid marched to {farfield:g} chords")
-            marched.marched_to = farfield
-            solved = solve(grid)
-        if not solved.converged:
-            notes.append(f"elliptic solve stopped at residual {solved.residual:.2e} after {solved.iterations} "
-                         "iterations (not converged)")
-            notes += [n for n in [floor_note(solved.summary(), tolerance)] if n]
-        notes.append(f"elliptic: {solved.iterations} iterations, residual {solved.residual:.2e}")
-        grid = StructuredGrid(solved.grid.points, name=grid.name, metadata={"elliptic": solved.summary()})
+        grid, marched.marched_to = smooth_marched(marched, topology, farfield, first_cell * chord, interior_control,
+                                                  tolerance, max_iterations, progress, notes, wake_cut=wake_cut,
+                                                  held_cut=held_cut)
         if blocks is not None:
             blocks = with_base_block(grid, blocks.blocks[1].points[0], blocks.blocks[1].points[:, 0],
                                       blocks.blocks[1].points[:, -1], wall)
@@ -535,20 +505,6 @@ def _airfoil_grid(airfoil: Airfoil, topology: str, ni: int, nj: int, first_cell:
                      f"requested, {100 * (1 - nearest / farfield):.2g} % short): the marching falls short where its "
                      "lines fan out; more points from the wall (nj, or a smaller max_growth) bring it nearer")
     return result
-
-
-@contextmanager
-def _elliptic_advice(topology: str, interior_control: str = "initial"):
-    """The elliptic solver's fold, with advice in the airfoil grid's terms: its own ("start from a
-    better initial grid or smooth the control functions less") names nothing airfoil_grid takes."""
-    try:
-        yield
-    except MeshingError as error:
-        start = "algebraic" if topology == "H" else "hyperbolic"
-        control = "" if interior_control == "initial" else ", interior_control 'initial'"
-        raise MeshingError(f"the elliptic solve of the {topology}-grid folds ({error}); the {start} grid it starts "
-                           f"from builds (method 'hyperbolic'), or try a smaller first_cell{control} or more "
-                           "points") from None
 
 
 def _base_points(airfoil: Airfoil, te_spacing: float) -> int:

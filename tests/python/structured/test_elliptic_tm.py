@@ -1,15 +1,11 @@
 """Thomas-Middlecoff interior control on C-grids (issue 3) and the CLI's --interior-control."""
-import importlib
-
 import numpy as np
 import pytest
 
+from meshloom.airfoil import elliptic_smoothing
 from meshloom.cli import main
 from meshloom.structured import elliptic
 from meshloom.structured.hyperbolic import hyperbolic
-
-# the module: the package's name airfoil_grid is the function
-airfoil_grids = importlib.import_module("meshloom.airfoil.airfoil_grid")
 
 NW = 12  # points per wake half
 
@@ -79,7 +75,7 @@ def test_lines_off_the_wall_keep_the_wall_point_distribution():
 
 def test_cli_passes_the_interior_control_to_the_elliptic_solve(tmp_path, monkeypatch):
     seen = []
-    solve = airfoil_grids.elliptic
+    solve = elliptic_smoothing.elliptic  # C- and O-grids are solved there
 
     def recording(*args, **kwargs):
         # Records the choice, then solves with the one that works around an airfoil (the
@@ -87,7 +83,7 @@ def test_cli_passes_the_interior_control_to_the_elliptic_solve(tmp_path, monkeyp
         seen.append(kwargs["interior_control"])
         return solve(*args, **{**kwargs, "interior_control": "initial"})
 
-    monkeypatch.setattr(airfoil_grids, "elliptic", recording)
+    monkeypatch.setattr(elliptic_smoothing, "elliptic", recording)
     base = ["airfoil", "--naca", "0012", "--ni", "120", "--nj", "30", "--first-cell", "1e-4", "--farfield", "8",
             "--method", "elliptic"]
     assert main([*base, "-o", str(tmp_path / "a.x")]) == 0
