@@ -1,19 +1,12 @@
-"""Body-fitted grids around airfoils: C-, O- and H-topologies (lecture 3.1's branch cuts). C and O
-grids are marched by the hyperbolic solver, optionally solved on by the elliptic solver (method
-"elliptic": the hyperbolic grid is its initial grid and its interior control), or built by
-successive layers (method "layers", lecture 3.3, continued by hyperbolic marching where its layers
-grow thicker than the surface spacing; see ``_layers``). H-grids are two TFI blocks (h_grid.py).
-
-C-grid (wake cut): the j = 0 line runs from the lower outflow along the wake to the trailing
-edge, clockwise around the airfoil and back along the wake to the upper outflow; the two wake
-halves are the cut, coincident point for point. O-grid (branch cut): the j = 0 line runs
-clockwise around the closed contour (a blunt trailing edge's base included) and the first and
-last i-lines are the cut. Around a blunt trailing edge the C-grid's wake lines leave the two
-trailing-edge points and a base block fills the wake between them (i from the base to the outflow,
-j from the lower to the upper wake line), connected to the C block along both wake lines. The base
-is a wall and is resolved as one: the wake lines leave it with the first cell, and its points
-across are clustered from both corners with the first cell (base_across). Lengths are in chords
-unless a chord is given.
+"""Body-fitted grids around airfoils: ``airfoil_grid`` and its result ``AirfoilGrid``. C-, O- and
+H-topologies (lecture 3.1's branch cuts), each built in its own module: c_grid.py (the wake cut,
+with a base block behind a blunt trailing edge), o_grid.py (the branch cut) and h_grid.py (two TFI
+blocks). C and O grids are marched by the hyperbolic solver, optionally solved on by the elliptic
+solver (method "elliptic": the hyperbolic grid is its initial grid and its interior control;
+elliptic_smoothing.py), or built by successive layers (method "layers", lecture 3.3, continued by
+hyperbolic marching where its layers grow thicker than the surface spacing); the march to the
+farfield is marching.py. Here: the checks, nj from max_growth, the fold check and the report.
+Lengths are in chords unless a chord is given.
 """
 from __future__ import annotations
 
@@ -26,19 +19,17 @@ import numpy as np
 from .._arrays import integer_at_least, non_negative_number, positive_number
 from .._core import InputError, MeshingError
 from ..progress import prepare as prepare_progress
-from ..structured.elliptic import INTERIOR_CONTROLS, floor_note
+from ..structured.elliptic import INTERIOR_CONTROLS
 from ..structured.folds import check_unfolded, folded_mask
 from ..structured.grid import StructuredGrid
 from ..structured.multiblock import BoundaryPatch, Connection, MultiBlockGrid, face_points, face_range
 from ..structured.quality import grid_quality, max_growth_along_i, wall_offsets
-from ..structured.stretching import tanh_one_sided
-from .base_block import BASE_GROWTH, base_interface_size_ratio, base_points_for, clustered_base, with_base_block
-from .elliptic_smoothing import elliptic_advice, smooth_marched
+from .base_block import base_interface_size_ratio
+from .c_grid import c_grid
 from .farfield_reach import REACHED, nearest_distances
-from .h_grid import elliptic_h_blocks, h_grid
-from .marching import march
-from .section import Airfoil, growth_ratio, redistribute, usual_te_spacing
-from .surface_spacing import unramped_note, usual_le_spacing
+from .h_grid import h_grid
+from .o_grid import o_grid
+from .section import Airfoil, growth_ratio
 from .wall_spacing import check_first_cell_resolved, points_for_growth
 
 __all__ = ["AirfoilGrid", "airfoil_grid", "TOPOLOGIES", "METHODS"]
@@ -202,12 +193,6 @@ def _patch_points(multi: MultiBlockGrid, patch: BoundaryPatch) -> np.ndarray:
     return face_points(b, patch.face)[a:z + 1]
 
 
-def _wake(te: np.ndarray, first: float, length: float, n: int) -> np.ndarray:
-    """n points from the trailing edge downstream along +x (the free-stream direction)."""
-    s = tanh_one_sided(n, first, length) * length
-    return np.stack([te[0] + s, np.full(n, te[1])], axis=-1)
-
-
 def airfoil_grid(airfoil: Airfoil, topology: str = "C", ni: int = 350, nj: int | None = None, first_cell: float = 1e-5,
                  farfield: float = 15.0, method: str = "hyperbolic", wake_points: int | None = None,
                  le_spacing: float | None = None, te_spacing: float | None = None, dissipation: float = 0.4,
@@ -337,6 +322,9 @@ def _airfoil_grid(airfoil: Airfoil, topology: str, ni: int, nj: int, first_cell:
                   wake_points: int | None, le_spacing: float | None, te_spacing: float | None, dissipation: float,
                   interior_control: str, tolerance: float, max_iterations: int, te_growth: float | None,
                   progress) -> AirfoilGrid:
+    """One grid with nj points from the wall (airfoil_grid's checks passed, nj given or chosen by
+    max_growth): the checks that need nj, the topology's own function (c_grid, o_grid, h_grid),
+    timed from here, the fold check and the note for a farfield that remains short."""
     topology = str(topology).upper()
     if topology not in TOPOLOGIES:
         raise InputError(f"topology must be one of {', '.join(TOPOLOGIES)}, got '{topology}'")
@@ -355,139 +343,18 @@ def _airfoil_grid(airfoil: Airfoil, topology: str, ni: int, nj: int, first_cell:
     notes: list[str] = list(airfoil.notes)
     prepare_progress(progress)
     start = time.perf_counter()  # the grid's work only: no imports below it
-    blocks, walls = None, None
-    marched = None  # C and O: the march to the farfield (marching.Marched)
-
-    if topology == "H":
-        if te_growth is not None:
-            raise InputError("te_growth grades the surface of C- and O-grids from the trailing edge; an H-grid's "
-                             "blocks meet on the cut behind a sharp trailing edge with its te_spacing")
-
-        n_side = ni // 2
-        blocks, walls, h_notes = h_grid(airfoil, ni, nj, first_cell, farfield,
-                                        le_spacing or usual_le_spacing(n_side, airfoil), te_spacing or 0.8 / n_side,
-                                        progress=progress)
-        notes += h_notes
-        if method == "elliptic":
-            if interior_control != "initial":
-                raise InputError(f"interior_control '{interior_control}' applies to C- and O-grids: an H block is "
-                                 "solved with its TFI grid's own control functions")
-
-            with elliptic_advice("H"):
-                blocks, h_notes = elliptic_h_blocks(blocks, walls, first_cell * airfoil.chord, tolerance=tolerance,
-                                                    max_iterations=max_iterations, progress=progress)
-            notes += h_notes
-            notes += [n for b in blocks.blocks if "elliptic" in b.metadata
-                      for n in [floor_note(b.metadata["elliptic"], tolerance, f"elliptic {b.name} block")] if n]
-        else:
-            notes.append(f"H-grids are algebraic (TFI with Hermite blending at the wall): method '{method}' "
-                         "(marching) does not apply to them; method 'elliptic' smooths the TFI blocks")
-            method = "tfi"  # what was built, for the report
-        grid = blocks.blocks[0]
-        wall, cuts = walls[0][2], []
-    elif topology == "C":
-        n_wake = int(wake_points or max(ni // 7, 5))
-        n_surf = ni - 2 * (n_wake - 1)
-        if n_surf < 21:
-            raise InputError(f"ni = {ni} leaves {n_surf} points on the airfoil after {n_wake} per wake half: "
-                             "use a larger ni or fewer wake_points")
-        # A blunt base is a wall: the wake lines leave its corners with the first cell (the base
-        # block's cells off the base), and the surface meets them there with the same spacing. With
-        # the usual TE spacing the C block's wall line jumped ~300x at the corners and the march
-        # folded (NACA 0012, 350 x 100, first cell 1e-5: layer 5). From the corners the spacing
-        # grows by BASE_GROWTH up to the usual TE spacing, and the usual tanh runs on from there:
-        # without that ramp the tanh from the first cell left the mid-chord spacing 0.028 chords
-        # (0.014 with the usual TE spacing; 0.0205 with the ramp, which takes 32 points a side).
-        te = te_spacing or (usual_te_spacing(n_surf) if airfoil.sharp_te else first_cell)
-        growth = te_growth
-        if growth is None and not airfoil.sharp_te and not te_spacing:
-            growth = BASE_GROWTH
-        le = le_spacing or usual_le_spacing(n_surf, airfoil)
-        # The base block's points across the base come from base_across, not redistribute's.
-        n_base = None if airfoil.sharp_te else 2
-        unramped_note(notes, te_growth, te, usual_te_spacing(n_surf))
-        try:
-            foil = redistribute(airfoil, n_surf, le, te, n_base, te_growth=growth,
-                                te_blend_spacing=None if growth is None else usual_te_spacing(n_surf))
-        except InputError as error:
-            if te_growth is not None:
-                raise
-            # Too few surface points for the ramp (e.g. ni 120, first cell 1e-5: it would take 38 of
-            # the 44 points on each side, and the tanh on the other 6 jump): the tanh from the
-            # first cell, as without it.
-            foil = redistribute(airfoil, n_surf, le, te, n_base)
-            notes.append(f"the surface is not graded from the trailing-edge corners ({error}); its spacing grows "
-                         "from the first cell as one tanh")
-        surface = foil.points[::-1]  # clockwise: lower TE -> LE -> upper TE
-        te_ds = float(np.linalg.norm(surface[1] - surface[0])) if airfoil.sharp_te else first_cell * chord
-        jump = float(np.linalg.norm(surface[1] - surface[0])) / te_ds
-        jump = max(jump, 1 / jump)
-        if jump > 1.5:  # only a te_spacing the user gave
-            notes.append(f"the C block's wall line jumps {jump:.3g}x in spacing at the blunt trailing edge's corners "
-                         f"(te_spacing {te:g} on the surface, the first cell {first_cell:g} along the wake lines); "
-                         "a te_spacing near the first cell avoids it")
-        x_out = float(max(surface[0, 0], surface[-1, 0])) + farfield * chord
-        lower_wake = _wake(surface[0], te_ds, x_out - surface[0, 0], n_wake)
-        upper_wake = _wake(surface[-1], te_ds, x_out - surface[-1, 0], n_wake)
-        curve = np.vstack([lower_wake[::-1][:-1], surface, upper_wake[1:]])
-        name = f"{airfoil.name or 'airfoil'}-C"
-        marched = march(curve, "C", name, airfoil, nj, first_cell, farfield, method == "layers", dissipation, progress,
-                        notes, wake_cut=n_wake if airfoil.sharp_te else None)
-        grid = marched.grid
-        wall = (n_wake - 1, n_wake - 1 + n_surf - 1)
-        cuts = [((0, n_wake - 1), (ni - 1, ni - n_wake))] if airfoil.sharp_te else []
-        if not airfoil.sharp_te:
-            base = clustered_base(foil.base[0], foil.base[-1], first_cell * chord)
-            blocks = with_base_block(grid, base, lower_wake, upper_wake, wall)
-            walls = [(0, "jmin", wall), (1, "imin", (0, len(base) - 1))]
-            notes.append(f"a base block of {n_wake} x {len(base)} points fills the wake behind the blunt trailing "
-                         f"edge, clustered from both corners with the first cell across the base and along the wake")
+    shared = dict(le_spacing=le_spacing, te_spacing=te_spacing, te_growth=te_growth, interior_control=interior_control,
+                  tolerance=tolerance, max_iterations=max_iterations, progress=progress)
+    if topology == "C":
+        built = c_grid(airfoil, ni, nj, first_cell, farfield, method, notes, wake_points=wake_points,
+                       dissipation=dissipation, **shared)
+    elif topology == "O":
+        built = o_grid(airfoil, ni, nj, first_cell, farfield, method, notes, dissipation=dissipation, **shared)
     else:
-        if airfoil.sharp_te:
-            te = te_spacing or usual_te_spacing(ni)
-            unramped_note(notes, te_growth, te, usual_te_spacing(ni))
-            foil = redistribute(airfoil, ni, le_spacing or usual_le_spacing(ni, airfoil), te, te_growth=te_growth,
-                                te_blend_spacing=None if te_growth is None else usual_te_spacing(ni))
-            loop = foil.points[::-1][:-1]  # clockwise; a closed loop does not repeat its first point
-            # The marching treats the TE as a convex corner (hyperbolic.hpp): its line leaves along
-            # the bisector with the requested spacing, but the wall meets it at nearly 180 degrees.
-            notes.append("an O-grid around a sharp trailing edge has a singular corner there (the two cells at "
-                         "the trailing edge are skewed by about 90 deg minus half the trailing-edge angle); "
-                         "a C-grid fits better")
-        else:
-            te = te_spacing or usual_te_spacing(ni)
-            n_base = _base_points(airfoil, te)
-            n_surf = ni + 1 - n_base
-            unramped_note(notes, te_growth, te, usual_te_spacing(n_surf))
-            foil = redistribute(airfoil, n_surf, le_spacing or usual_le_spacing(n_surf, airfoil), te, n_base,
-                                te_growth=te_growth,
-                                te_blend_spacing=None if te_growth is None else usual_te_spacing(n_surf))
-            # Clockwise: lower TE -> LE -> upper TE, then down the base (its corners are on the surface).
-            loop = np.vstack([foil.points[::-1], foil.base[::-1][1:-1]])
-            # The base's corners end wall ranges, so that the report leaves them out as edges: the
-            # wall tangent there is no tangent, and the corner line's height read across it was
-            # 1.29 times the first cell (NACA 6409, 121 x 31, 1e-3).
-            walls = [(0, "jmin", (0, n_surf - 1)), (0, "jmin", (n_surf - 1, len(loop)))]
-        marched = march(loop, "O", f"{airfoil.name or 'airfoil'}-O", airfoil, nj, first_cell, farfield, method == "layers",
-                        dissipation, progress, notes)
-        grid = marched.grid
-        wall = (0, len(loop))
-        cuts = [((0, 0), (len(loop), len(loop)))]  # the first and last i-lines
-    if method == "elliptic" and topology != "H":
-        # Around a blunt TE the wake lines border the base block: they stay where they are (no cut).
-        wake_cut = cuts[0][0][1] + 1 if topology == "C" and cuts else 0
-        # An O-grid's branch cut from a sharp trailing edge leaves a singular corner: solved through,
-        # the corner line is pulled into the edge and folds its cells; it is held on the edge's
-        # bisector where the hyperbolic march put it (a Dirichlet cut, the edge point without wall control).
-        held_cut = topology == "O" and airfoil.sharp_te
-        if held_cut:
-            notes.append("elliptic: the branch cut from the sharp trailing edge is held on the edge's bisector")
-        grid, marched.marched_to = smooth_marched(marched, topology, farfield, first_cell * chord, interior_control,
-                                                  tolerance, max_iterations, progress, notes, wake_cut=wake_cut,
-                                                  held_cut=held_cut)
-        if blocks is not None:
-            blocks = with_base_block(grid, blocks.blocks[1].points[0], blocks.blocks[1].points[:, 0],
-                                      blocks.blocks[1].points[:, -1], wall)
+        built = h_grid(airfoil, ni, nj, first_cell, farfield, method, notes, **shared)
+        if method != "elliptic":
+            method = "tfi"  # what was built, for the report (h_grid notes that marching does not apply)
+    grid, wall, cuts, blocks, walls, marched_to = built
     # The solvers refuse cells of non-positive area; a dart (one reflex corner) passes that test,
     # e.g. an O-grid's second layer at a blunt trailing edge's corners when the first cell is
     # thicker than the base. Never return one.
@@ -496,8 +363,8 @@ def _airfoil_grid(airfoil: Airfoil, topology: str, ni: int, nj: int, first_cell:
                        "try a smaller first_cell (below the surface spacing), more points or another topology")
     seconds = time.perf_counter() - start
     result = AirfoilGrid(grid, airfoil, topology, method, first_cell, farfield, wall, cuts, seconds, notes,
-                         blocks, walls, None if marched is None else marched.marched_to)
-    # march() corrects the shortfall of the marching where its lines fan out; one that remains
+                         blocks, walls, marched_to)
+    # The march corrects the shortfall of the marching where its lines fan out; one that remains
     # (a correction folded, or came no nearer) is said, with how much is missing.
     nearest = float(result.farfield_distances().min()) / chord
     if nearest < REACHED * farfield:
@@ -506,6 +373,3 @@ def _airfoil_grid(airfoil: Airfoil, topology: str, ni: int, nj: int, first_cell:
                      "lines fan out; more points from the wall (nj, or a smaller max_growth) bring it nearer")
     return result
 
-
-def _base_points(airfoil: Airfoil, te_spacing: float) -> int:
-    return base_points_for(airfoil.te_gap / airfoil.chord, te_spacing)

@@ -19,25 +19,65 @@ is smaller and the lines lean (about 40 degrees at the edges): by 10-30 % for fi
 the leading edge are skewed by about half the corner angle there (90 degrees between the cut and
 the surface): the price of the topology.
 
-``elliptic_h_blocks`` then solves each block by the elliptic equations with Hilgenstock-White wall
-control on its surface (the cuts, inflow, outflow and farfield held, so the blocks still match
-point for point): the lines leave the whole surface at 90 degrees with the requested first cell.
+``h_grid`` builds the H-grid of airfoil_grid: those blocks (``_tfi_blocks``) and, with method
+"elliptic", each of them solved by ``elliptic_h_blocks``: the elliptic equations with
+Hilgenstock-White wall control on its surface (the cuts, inflow, outflow and farfield held, so the
+blocks still match point for point), and the lines leave the whole surface at 90 degrees with the
+requested first cell.
 """
 from __future__ import annotations
 
 import numpy as np
 
 from .._core import InputError, MeshingError
-from ..structured.elliptic import elliptic
+from ..structured.elliptic import elliptic, floor_note
 from ..structured.folds import fold_count
 from ..structured.grid import StructuredGrid
 from ..structured.multiblock import BoundaryPatch, Connection, MultiBlockGrid
 from ..structured.stretching import tanh_one_sided
 from ..structured.tfi import tfi
 from .cut_lines import edge_line, nose_points, stretched_line
+from .elliptic_smoothing import elliptic_advice
 from .section import Airfoil, place_section, redistribute
+from .surface_spacing import usual_le_spacing
 
 __all__ = ["h_grid", "elliptic_h_blocks"]
+
+
+def h_grid(airfoil: Airfoil, ni: int, nj: int, first_cell: float, farfield: float, method: str, notes: list[str], *,
+           le_spacing: float | None, te_spacing: float | None, te_growth: float | None, interior_control: str,
+           tolerance: float, max_iterations: int, progress) -> tuple:
+    """The H-grid of airfoil_grid (its arguments, checked there; lengths in chords): the upper and
+    lower TFI blocks of ni x nj points each (``_tfi_blocks``), le_spacing and te_spacing by default
+    ones that suit the ni // 2 points on each surface; with method "elliptic" each block solved with
+    wall control on its surface (``elliptic_h_blocks``). The marching methods do not apply: the TFI
+    blocks, with a note (airfoil_grid reports the method as "tfi"). The notes are appended to
+    ``notes``. Returns (grid, wall, cuts, blocks, walls, marched_to) as AirfoilGrid takes them: the
+    upper block and its wall range, no cut within a block, both blocks and their walls, no march."""
+    if te_growth is not None:
+        raise InputError("te_growth grades the surface of C- and O-grids from the trailing edge; an H-grid's "
+                         "blocks meet on the cut behind a sharp trailing edge with its te_spacing")
+
+    n_side = ni // 2
+    blocks, walls, h_notes = _tfi_blocks(airfoil, ni, nj, first_cell, farfield,
+                                         le_spacing or usual_le_spacing(n_side, airfoil), te_spacing or 0.8 / n_side,
+                                         progress=progress)
+    notes += h_notes
+    if method == "elliptic":
+        if interior_control != "initial":
+            raise InputError(f"interior_control '{interior_control}' applies to C- and O-grids: an H block is "
+                             "solved with its TFI grid's own control functions")
+
+        with elliptic_advice("H"):
+            blocks, h_notes = elliptic_h_blocks(blocks, walls, first_cell * airfoil.chord, tolerance=tolerance,
+                                                max_iterations=max_iterations, progress=progress)
+        notes += h_notes
+        notes += [n for b in blocks.blocks if "elliptic" in b.metadata
+                  for n in [floor_note(b.metadata["elliptic"], tolerance, f"elliptic {b.name} block")] if n]
+    else:
+        notes.append(f"H-grids are algebraic (TFI with Hermite blending at the wall): method '{method}' "
+                     "(marching) does not apply to them; method 'elliptic' smooths the TFI blocks")
+    return blocks.blocks[0], walls[0][2], [], blocks, walls, None
 
 
 def _half(surface: np.ndarray, up: np.ndarray, down: np.ndarray, far: float, nj: int, first: float,
@@ -88,8 +128,8 @@ def _half(surface: np.ndarray, up: np.ndarray, down: np.ndarray, far: float, nj:
     return points, False
 
 
-def h_grid(airfoil: Airfoil, ni: int, nj: int, first_cell: float, farfield: float, le_spacing: float,
-           te_spacing: float, nose: float = 0.05, progress=None):
+def _tfi_blocks(airfoil: Airfoil, ni: int, nj: int, first_cell: float, farfield: float, le_spacing: float,
+                te_spacing: float, nose: float = 0.05, progress=None):
     """Upper and lower H blocks of ni x nj points each around a sharp-trailing-edge ``airfoil``
     (lengths in chords; ni // 2 points on each surface). Returns (MultiBlockGrid, walls, notes):
     walls lists (block, face, (i0, i1)) of the surface, notes what was given up."""

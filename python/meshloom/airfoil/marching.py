@@ -43,8 +43,9 @@ def march(curve: np.ndarray, topology: str, name: str, airfoil: Airfoil, nj: int
     an open curve, its ends marched at constant x; "O": a closed loop that does not repeat its first
     point. ``layers``: successive layers near the wall (``_layers``), else hyperbolic marching with
     ``dissipation``. ``wake_cut``: the points of each wake half of a C curve whose two halves
-    coincide (a sharp trailing edge's wake cut), which successive layers move apart (``_layers_over_wake_cut``).
-    The notes of the march (the layers', the correction's) are appended to ``notes``."""
+    coincide (a sharp trailing edge's wake cut), which successive layers move apart
+    (``_layers_over_wake_cut``). The notes of the march (the layers', the correction's) are
+    appended to ``notes``."""
     chord = airfoil.chord
     closed = topology == "O"
     if closed and layers:
