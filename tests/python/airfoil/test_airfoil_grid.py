@@ -225,3 +225,19 @@ def test_elliptic_stopping_rule_reaches_the_report(topology):
 def test_bad_elliptic_stopping_rules(kwargs, match):
     with pytest.raises(meshloom.InputError, match=match):
         airfoil_grid(naca("0012"), "C", method="elliptic", **kwargs)
+
+
+def test_a_first_cell_off_the_request_gets_a_note_saying_where():
+    # Successive layers on an O-grid leave the sharp trailing edge's neighbours about twice as high.
+    r = airfoil_grid(naca("0012"), "O", ni=201, nj=60, first_cell=1e-5, farfield=10, method="layers")
+    rep = r.report()
+    p = r.grid.points
+    height, _ = wall_figures(r)  # an O-grid's wall is its whole j = 0 line
+    worst = int(np.argmax(height)) + 1  # the helper leaves out the end points
+    assert rep["first_cell_max"] > 1.5e-5
+    [note] = [n for n in rep["notes"] if "misses the requested 1e-05 chords" in n]
+    above = (rep["first_cell_max"] / 1e-5 - 1) * 100
+    assert f"{rep['first_cell_max']:.3g} ({above:.3g} % above) at i = {worst} of block '{r.grid.name}'" in note
+    x, y = p[worst, 0]
+    assert f"(x = {x:.4g}, y = {y:.4g})" in note and "below" not in note  # the rest is on the request
+    assert "misses" not in " ".join(r.notes)  # a report's figure, not kept in the grid's own notes
