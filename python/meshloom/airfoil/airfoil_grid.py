@@ -372,4 +372,3 @@ def _airfoil_grid(airfoil: Airfoil, topology: str, ni: int, nj: int, first_cell:
                      f"requested, {100 * (1 - nearest / farfield):.2g} % short): the marching falls short where its "
                      "lines fan out; more points from the wall (nj, or a smaller max_growth) bring it nearer")
     return result
-

@@ -27,7 +27,7 @@ def smooth_marched(marched: Marched, topology: str, farfield: float, first_cell:
     ``notes``. Returns the solved grid (metadata["elliptic"]: the solve's summary) and the chords to
     which its layers were marched."""
     # Hilgenstock-White wall control brings the lines to 90 degrees and the first cell to the
-    # request; the cut is solved through.
+    # request; the cut is solved through (unless held: a sharp trailing edge's O-grid, o_grid.py).
     # The marched lines all carry the same layer distances, so Q varies along xi only by the
     # wall's curvature, a real term: smoothing it along xi moved the first lines at thin noses.
     # P is smoothed along eta. Over NACA 0004-23012 O/C at 120x40-350x100 and first cells 1e-5 -
