@@ -1,23 +1,32 @@
 """Pieces of cascade passage grids around blades with a blunt (finite-thickness) trailing edge.
 
 A blunt blade's contour does not close at the trailing edge: a base joins the lower-surface TE
-point to the upper-surface one. The passage grids (cascade.py) treat it as the airfoil grids do
+point to the upper-surface one. The passage grids (cascade_grid) treat it as the airfoil grids do
 (meshloom.airfoil.base_block): the O block closes around it, its base part of the wall loop; C- and H-type
 passages continue one line from each TE point downstream and fill the strip between the two
 lines with a base block (i from the base to the outlet, j from the lower line to the upper one).
 That base is a wall: the lines leave it with the first cell, and its points are clustered from
 both corners with the first cell (clustered_base), so that the base block's cells next to the
 lines are as thick as the passage's and the C block's on the other side.
+
+The O block's wall loop takes in the base and starts at its middle point, where the outer line's
+halves meet. The lines from the two TE points both end on the outlet plane (outlet_lines) and
+the base block fills the strip between them: the C block's two wake lines are connected to it
+instead of to each other; in the H-grid the passage block's j = 0 line joins its upper side and
+the passage's j = nj - 1 line, one pitch down, its lower side (the downstream periodic pair).
 """
 from __future__ import annotations
 
 import numpy as np
 
 from ..airfoil.base_block import base_interface_size_ratio, base_points_for
+from ..airfoil.cut_lines import stretched_line
+from ..structured.folds import check_unfolded
+from ..structured.grid import StructuredGrid
 from ..structured.quality import wall_offsets
 from ..structured.tfi import tfi
 
-__all__ = ["base_point_count", "blunt_o_loop", "base_block", "base_figures"]
+__all__ = ["base_point_count", "blunt_o_loop", "base_block", "checked_base_block", "outlet_lines", "base_figures"]
 
 
 def base_point_count(gap: float, te_spacing: float) -> int:
@@ -66,3 +75,20 @@ def base_figures(multi, chord: float) -> dict:
     height = wall_offsets(p[0], p[1])[1][1:-1]
     return {"base_first_cell": float(height.min() / chord),
             "base_interface_size_ratio": base_interface_size_ratio(multi, n)}
+
+
+def outlet_lines(a: np.ndarray, b: np.ndarray, angle: float, downstream: float, first: float,
+                 n: int) -> tuple[np.ndarray, np.ndarray]:
+    """Lines from a blunt TE's two points a, b along the outlet angle, both ending on one outlet
+    plane ``downstream`` behind the TE midpoint."""
+    x_out = 0.5 * (a[0] + b[0]) + downstream
+    return stretched_line(a, angle, x_out - a[0], first, n), stretched_line(b, angle, x_out - b[0], first, n)
+
+
+def checked_base_block(base: np.ndarray, lower: np.ndarray, upper: np.ndarray) -> StructuredGrid:
+    """The base block between ``lower`` and ``upper`` (see base_block) as a grid named "base";
+    MeshingError (check_unfolded) if it folds."""
+    block = StructuredGrid(base_block(base, lower, upper), name="base")
+    check_unfolded(block.points, "base block behind the blunt trailing edge",
+                   "the outlet angle runs too close to the base's direction")
+    return block

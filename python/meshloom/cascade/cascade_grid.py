@@ -45,12 +45,8 @@ count; around an O or C block the outer line is split that many points off the m
 each blade edge the two walls' corners are at different i: every cut between them follows the two
 corners' bisectors, so the cuts run side by side.
 
-Blunt trailing edges (blunt_edge.py): the O block's wall loop takes in the base and starts at
-its middle point, where the outer line's halves meet. C- and H-type passages continue a line from
-each TE point to the outlet (both ending on the outlet plane) and a base block fills the strip
-between them: the C block's two wake lines are connected to it instead of to each other; in the
-H-grid the passage block's j = 0 line joins its upper side and the passage's j = nj - 1 line,
-one pitch down, its lower side (the downstream periodic pair).
+Blunt trailing edges: a base block behind them (C and H types) or the O block around them, see
+blunt_edge.py.
 """
 from __future__ import annotations
 
@@ -76,7 +72,7 @@ from ..structured.multiblock import BoundaryPatch, Connection, MultiBlockGrid
 from ..structured.quality import grid_quality, max_growth_along_i
 from ..structured.stretching import tanh_two_sided
 from ..structured.tfi import tfi
-from .blunt_edge import base_block, base_figures, base_point_count, blunt_o_loop
+from .blunt_edge import base_figures, base_point_count, blunt_o_loop, checked_base_block, outlet_lines
 from .elliptic_passage import check_method, smooth_passage
 from .periodic_shift import best_shift, resolve_shift, shifted_pairs
 
@@ -250,21 +246,6 @@ def _tangential_thickness(contour: np.ndarray) -> float:
             y = y0[hit] + (x - x0[hit]) * (y1[hit] - y0[hit]) / (x1[hit] - x0[hit])
             best = max(best, float(y.max() - y.min()))
     return best
-
-
-def _outlet_lines(a: np.ndarray, b: np.ndarray, angle: float, downstream: float, first: float,
-                  n: int) -> tuple[np.ndarray, np.ndarray]:
-    """Lines from a blunt TE's two points a, b along the outlet angle, both ending on one outlet
-    plane ``downstream`` behind the TE midpoint."""
-    x_out = 0.5 * (a[0] + b[0]) + downstream
-    return stretched_line(a, angle, x_out - a[0], first, n), stretched_line(b, angle, x_out - b[0], first, n)
-
-
-def _checked_base_block(base: np.ndarray, lower: np.ndarray, upper: np.ndarray) -> StructuredGrid:
-    block = StructuredGrid(base_block(base, lower, upper), name="base")
-    check_unfolded(block.points, "base block behind the blunt trailing edge",
-                   "the outlet angle runs too close to the base's direction")
-    return block
 
 
 DEFAULT_BLOCK_THICKNESS = 0.1  # chords: the O or C block around the blade
@@ -476,7 +457,7 @@ def _algebraic_cascade(blade, pitch, *, chord, stagger, inlet_angle, outlet_angl
                                  le_ds * chord, te_ds * chord, nj, first_cell * chord, nose, orthogonal, progress,
                                  trial_notes, shift=shift)
         if base is not None:  # the base block's lines depend on the shift: a candidate that folds it is rejected
-            _checked_base_block(base, passage.down_lines[1], passage.down_lines[0])
+            checked_base_block(base, passage.down_lines[1], passage.down_lines[0])
         return passage, walls[1]
 
     if shift == "auto":
@@ -502,7 +483,7 @@ def _algebraic_cascade(blade, pitch, *, chord, stagger, inlet_angle, outlet_angl
         # above the base block's j = 0) and joins the passage's j = 0 line point for point. Its
         # lines run as far as the longer of the two (the upper one past the passage's end when m2 < 0).
         upper_line, lower_line = p.down_lines
-        blocks.append(_checked_base_block(base, lower_line, upper_line))
+        blocks.append(checked_base_block(base, lower_line, upper_line))
         n_down, n_base_i = ni - i_te, len(upper_line)
         top_range = (p.j_te, ni - 1)  # the base block's lower line reaches as far as the upper wall's
         connections[1] = Connection(0, "jmax", 1, "jmin", (1,), "periodic_downstream", range_a=top_range,
@@ -685,7 +666,7 @@ def _passage_block(upper, lower, s, chord, gamma, beta1, beta2, n_rest, upstream
     down_top = down
     if n_down and not np.array_equal(lower[-1], te):
         # A blunt TE: a line from each TE point, both ending downstream chords behind the TE midpoint.
-        down, down_top = _outlet_lines(te, lower[-1], beta2, downstream * chord, te_ds, n_down)
+        down, down_top = outlet_lines(te, lower[-1], beta2, downstream * chord, te_ds, n_down)
     down_lines = None
     if down_top is not down:  # the base block needs both lines as long as the longer one used
         down_lines = (_continued(down, max(0, -m2)), _continued(down_top, max(0, -m2)))
@@ -959,7 +940,7 @@ def _c_type(placed, s, chord, gamma, beta1, beta2, n, n_rest, upstream, downstre
     if base is None:
         lower_wake = upper_wake = stretched_line(placed[0], beta2, downstream * chord, te_ds, n_wake)
     else:  # both lines end on the outlet plane, downstream chords behind the TE midpoint
-        lower_wake, upper_wake = _outlet_lines(placed[-1], placed[0], beta2, downstream * chord, te_ds, n_wake)
+        lower_wake, upper_wake = outlet_lines(placed[-1], placed[0], beta2, downstream * chord, te_ds, n_wake)
     # The lower wake, the blade clockwise, the upper wake.
     curve = np.vstack([lower_wake[::-1][:-1], placed[::-1], upper_wake[1:]])
     distances = layer_distances(n_c, first_cell * chord, thickness * chord)
@@ -1014,7 +995,7 @@ def _c_type(placed, s, chord, gamma, beta1, beta2, n, n_rest, upstream, downstre
         connections = [Connection(0, "jmin", 0, "jmin", (-1,), "wake-cut", range_a=(0, n_wake - 1),
                                   range_b=(total - n_wake, total - 1))]
     else:
-        blocks.append(_checked_base_block(base, lower_wake, upper_wake))
+        blocks.append(checked_base_block(base, lower_wake, upper_wake))
         connections = [Connection(0, "jmin", 2, "jmin", (-1,), "wake-lower", range_a=(0, n_wake - 1),
                                   range_b=(0, n_wake - 1)),
                        Connection(0, "jmin", 2, "jmax", (1,), "wake-upper", range_a=(total - n_wake, total - 1),
