@@ -37,13 +37,10 @@ the wake cut is a connection of the block with itself) inside an H block from th
 outlet. The inner block's outer line is shared point for point with the H block: its upper half
 on the H block's j = 0 line, its lower half (one pitch up, a periodic connection) on j = nj - 1.
 
-Periodic shift (periodic_shift.py, the default): the periodic pairs are matched with an index
-offset per extension, point i of the lower line with point i + m of the upper one, so that the
-lines across the passage run nearly normal to the flow instead of along the pitch. The upper wall
-then has m2 - m1 more points than the lower (the H-grid's pressure side is redistributed with that
-count; around an O or C block the outer line is split that many points off the middle), and at
-each blade edge the two walls' corners are at different i: every cut between them follows the two
-corners' bisectors, so the cuts run side by side.
+Periodic shift (the default): the periodic pairs are matched with an index offset per
+extension, point i of the lower line with point i + m of the upper one, so that the lines across
+the passage run nearly normal to the flow instead of along the pitch (periodic_shift.py: the
+offsets, their choice and what they do to the walls).
 
 Blunt trailing edges: a base block behind them (C and H types) or the O block around them, see
 blunt_edge.py.
@@ -74,7 +71,8 @@ from ..structured.stretching import tanh_two_sided
 from ..structured.tfi import tfi
 from .blunt_edge import base_figures, base_point_count, blunt_o_loop, checked_base_block, outlet_lines
 from .elliptic_passage import check_method, smooth_passage
-from .periodic_shift import best_shift, resolve_shift, shifted_pairs
+from .periodic_shift import (best_shift, check_shift_range, explicit_shift, least_skew, periodic_pairs, resolve_shift,
+                             shift_candidates, shift_note, shifted_pairs)
 
 __all__ = ["CascadeGrid", "cascade_grid", "cascade_angles", "TOPOLOGIES"]
 
@@ -443,7 +441,7 @@ def _algebraic_cascade(blade, pitch, *, chord, stagger, inlet_angle, outlet_angl
 
     def build(shift, trial_notes):
         m1, m2 = shift
-        _check_shift_range(shift, *_extension_counts(n_rest, upstream, downstream, False))  # before the counts
+        check_shift_range(shift, *_extension_counts(n_rest, upstream, downstream, False))  # before the counts
         walls = lower, placed
         if m2 != m1:  # blade 1's pressure side gets m2 - m1 more points than blade 0's suction side
             n_top = n_blade + m2 - m1
@@ -463,15 +461,15 @@ def _algebraic_cascade(blade, pitch, *, chord, stagger, inlet_angle, outlet_angl
     if shift == "auto":
         m1, m2 = _auto_shifts(upper[0], upper[-1], s, chord, beta1, beta2, n_rest, upstream, downstream,
                               le_ds * chord, te_ds * chord, n_blade)
-        shift, (p, placed) = _least_skew(build, _candidates(m1, m2, parity=False), notes)
+        shift, (p, placed) = least_skew(build, shift_candidates(m1, m2, parity=False), notes)
     else:
-        p, placed = _explicit_shift(build, shift, notes)
+        p, placed = explicit_shift(build, shift, notes)
     m1, m2 = shift
     points, i_le, i_te = p.points, p.i_le, p.i_te
     g = StructuredGrid(points, name="passage")
     ni = len(points)
     pairs = shifted_pairs(i_le, i_te, ni - 1, m1, m2)
-    connections, periodic_patches = _periodic_pairs(0, pairs, s)
+    connections, periodic_patches = periodic_pairs(0, pairs, s)
     boundaries = [BoundaryPatch(0, "jmin", "wall", "blade", range=(i_le, i_te)),
                   BoundaryPatch(0, "jmax", "wall", "blade", range=(p.j_le, p.j_te)),
                   BoundaryPatch(0, "imin", "inflow", "inlet"), BoundaryPatch(0, "imax", "outflow", "outlet")]
@@ -504,7 +502,7 @@ def _algebraic_cascade(blade, pitch, *, chord, stagger, inlet_angle, outlet_angl
                      "edge; the downstream periodic pair is the passage block's upper line and the base block's lower")
     multi = MultiBlockGrid(blocks, connections, boundaries)
     multi.check(1e-12)
-    _shift_note(notes, shift)
+    shift_note(notes, shift)
     seconds = time.perf_counter() - start
     walls = [("jmin", (i_le, i_te)), ("jmax", (p.j_le, p.j_te))]
     return CascadeGrid(multi, placed, chord, s, gamma, beta1, beta2, topology, first_cell, walls,
@@ -536,78 +534,6 @@ def _both(ranges: tuple) -> tuple[int, int]:
 def _extension_rows(block: int, p: _Passage, ni: int) -> tuple:
     """Cell rows of the passage block in the inflow and outflow extensions (both walls periodic)."""
     return (block, (0, min(p.i_le, p.j_le) - 1)), (block, (max(p.i_te, p.j_te), ni - 2))
-
-
-def _candidates(m1: int, m2: int, parity: bool) -> list[tuple[int, int]]:
-    """Shifts to try: the offsets from the flow angles, then less upstream shift (half, none: the
-    lines between the two blades' leading edges suffer most from it), then the axial matching.
-    ``parity``: keep m2 - m1 even (the O and C blocks' outer line is split in two halves)."""
-    half = m1 // 2 if m1 >= 0 else -(-m1 // 2)
-    out = [(m1, m2), (half, m2), (0, m2)]
-    if parity:
-        out = [(a, b - (b - a) % 2) for a, b in out]
-    return out + [(0, 0)]
-
-
-def _least_skew(build, candidates, notes):
-    """(shift, build's result) of the candidate shift whose passage block has the least largest
-    skew (the first of equals). The offsets from the flow angle and spacing give the least skew in
-    the extensions, but at the blade's edges the lines between the two walls' corners may be worse
-    than unshifted ones (a fine LE spacing, a round O block's front): the axial matching (the last
-    candidate) is always tried, so "auto" never makes the worst cell worse. A candidate whose
-    blocks have a cell with a non-positive corner Jacobian is rejected (build raises MeshingError,
-    see folds.check_unfolded). ``build(shift, notes)`` returns a tuple whose first item is the _Passage;
-    if every candidate fails, the last one's error is raised (the axial grid's, naming the block,
-    the cell and its position)."""
-    best, error = None, None
-    for shift in dict.fromkeys(candidates):
-        trial_notes: list[str] = []
-        try:
-            result = build(shift, trial_notes)
-        except (InputError, MeshingError) as failed:
-            error = failed
-            continue
-        skew = _passage_skew(result[0])
-        if best is None or skew < best[0]:
-            best = (skew, shift, result, trial_notes)
-    if best is None:
-        raise error
-    notes.extend(best[3])
-    return best[1], best[2]
-
-
-def _passage_skew(p: _Passage) -> float:
-    """The passage block's largest corner-angle deviation from 90 deg."""
-    return float(np.nanmax(grid_quality(StructuredGrid(p.points)).fields["max_angle_deviation_deg"]))
-
-
-SKEW_WARNING = 80.0  # deg: a worst passage cell beyond this is near degenerate
-
-
-def _explicit_shift(build, shift, notes):
-    """build(shift, notes) for a shift the user gave, with a note when its worst passage cell is
-    worse than the axial matching's (built for the comparison) or beyond SKEW_WARNING: small
-    offsets pair the fine LE spacing a few points apart and squeeze the cells between the two
-    leading edges (NACA 6412 45 -> 15 deg, (1, 1): 89.3 deg against the axial grid's 60.9)."""
-    result = build(shift, notes)
-    if shift == (0, 0):
-        return result
-    skew = _passage_skew(result[0])
-    try:
-        axial = _passage_skew(build((0, 0), [])[0])
-    except (InputError, MeshingError):
-        axial = None
-    if skew > SKEW_WARNING or (axial is not None and skew > axial):
-        than = "" if axial is None else f" (the axial matching's: {axial:.1f} deg)"
-        notes.append(f"periodic shift {tuple(shift)}: the worst passage cell is skewed {skew:.1f} deg{than}; "
-                     "periodic_shift='auto' keeps the shift only where it is no worse")
-    return result
-
-
-def _shift_note(notes: list[str], shift: tuple[int, int]) -> None:
-    if shift != (0, 0):
-        notes.append(f"periodic lines matched with index offsets {shift[0]} (upstream) and {shift[1]} (downstream): "
-                     "the inlet and outlet are saw-toothed, their parts along the periodic lines are inflow / outflow")
 
 
 @dataclass
@@ -655,7 +581,7 @@ def _passage_block(upper, lower, s, chord, gamma, beta1, beta2, n_rest, upstream
         raise ValueError("a C-type passage's downstream shift is made by its caller")
     if len(lower) != len(upper) + m2 - m1:
         raise ValueError(f"walls of {len(upper)} and {len(lower)} points do not fit the shifts {shift}")
-    _check_shift_range(shift, n_up, None if to_outlet else n_down)
+    check_shift_range(shift, n_up, None if to_outlet else n_down)
     # Periodic lines: upstream from the LE along the inlet angle, downstream from the TE along the outlet angle.
     up = _upstream_line(le, beta1, upstream * chord, le_ds, n_up, m1 != 0)
     jump = float(np.linalg.norm(up[-1] - up[-2])) / le_ds
@@ -774,17 +700,6 @@ def _passage_block(upper, lower, s, chord, gamma, beta1, beta2, n_rest, upstream
     return _Passage(points, i_le, i_te, j_le, j_te, hermite or (), orthogonal, down_lines)
 
 
-def _check_shift_range(shift: tuple[int, int], n_up: int, n_down: int | None) -> None:
-    """InputError unless each offset leaves its extension's line (n points, the blade edge included)
-    at least one periodic pair besides the edge: |m| <= n - 2, either sign (a partner further
-    away runs past the inlet or outlet; n_down None: no downstream extension, checked elsewhere)."""
-    for name, m, n in (("upstream", shift[0], n_up), ("downstream", shift[1], n_down)):
-        if n is not None and abs(m) > n - 2:
-            raise InputError(f"periodic shift {tuple(shift)}: the {name} offset {m} is out of range, |offset| must "
-                             f"be at most {n - 2} (the {name} extension has {n} points): use a smaller shift, more "
-                             "points or a longer extension")
-
-
 def _upstream_line(le: np.ndarray, beta1: float, length_x: float, le_ds: float, n_up: int,
                    shifted: bool) -> np.ndarray:
     """The upstream periodic line, inlet -> LE. Shifted, its spacing near the LE is half its mean
@@ -886,9 +801,9 @@ def _o_type(placed, upper, lower, s, chord, gamma, beta1, beta2, n_rest, upstrea
         m1, m2 = _auto_shifts(outer[n - 1], outer[0], s, chord, beta1, beta2, n_rest, upstream, downstream,
                               ds(outer[n], outer[n - 1]), ds(outer[1], outer[0]), n)
         m2 -= (m2 - m1) % 2  # the halves differ by an even count
-        shift, (p, split) = _least_skew(build, _candidates(m1, m2, parity=True), notes)
+        shift, (p, split) = least_skew(build, shift_candidates(m1, m2, parity=True), notes)
     else:
-        p, split = _explicit_shift(build, shift, notes)
+        p, split = explicit_shift(build, shift, notes)
     m1, m2 = shift
     points, i_le, i_te, orthogonal = p.points, p.i_le, p.i_te, p.orthogonal
     h = StructuredGrid(points, name="passage")
@@ -898,7 +813,7 @@ def _o_type(placed, upper, lower, s, chord, gamma, beta1, beta2, n_rest, upstrea
                    Connection(1, "jmin", 0, "jmax", (1,), "o-upper", range_a=(i_le, i_te), range_b=(split, 2 * n - 2)),
                    Connection(1, "jmax", 0, "jmax", (-1,), "o-lower", range_a=(p.j_le, p.j_te), range_b=(0, split),
                               translation=(0.0, -s))]
-    periodic_connections, periodic_patches = _periodic_pairs(1, pairs, s)
+    periodic_connections, periodic_patches = periodic_pairs(1, pairs, s)
     connections += periodic_connections
     boundaries = [BoundaryPatch(0, "jmin", "wall", "blade"),
                   BoundaryPatch(1, "imin", "inflow", "inlet"), BoundaryPatch(1, "imax", "outflow", "outlet")]
@@ -906,7 +821,7 @@ def _o_type(placed, upper, lower, s, chord, gamma, beta1, beta2, n_rest, upstrea
     multi = MultiBlockGrid([StructuredGrid(o_block, name="o-block"), h], connections, boundaries)
     multi.check(1e-12)
     _inner_block_note(notes, "O")
-    _shift_note(notes, shift)
+    shift_note(notes, shift)
     if base is None:
         notes.append("an O block around a sharp trailing edge has a singular corner there")
     else:
@@ -982,9 +897,9 @@ def _c_type(placed, s, chord, gamma, beta1, beta2, n, n_rest, upstream, downstre
                               ds(outer[i_le + 1], outer[i_le]), te_ds, n, to_outlet=True,
                               down_line=outer[total - n_wake:])
         m2 += (m1 - m2) % 2  # the branches differ by an even count
-        shift, (p, split) = _least_skew(build, _candidates(m1, m2, parity=True), notes)
+        shift, (p, split) = least_skew(build, shift_candidates(m1, m2, parity=True), notes)
     else:
-        p, split = _explicit_shift(build, shift, notes)
+        p, split = explicit_shift(build, shift, notes)
     m1, m2 = shift
     points, h_le, h_end, orthogonal = p.points, p.i_le, len(p.points) - 1, p.orthogonal
     (up_a, up_b), _, teeth = shifted_pairs(h_le, h_end, h_end, m1, 0)
@@ -1021,26 +936,12 @@ def _c_type(placed, s, chord, gamma, beta1, beta2, n, n_rest, upstream, downstre
         notes.append(f"a base block ({n_wake} x {len(base)} points) fills the wake behind the blunt trailing edge")
     multi = MultiBlockGrid(blocks, connections, boundaries)
     multi.check(1e-12)
-    _shift_note(notes, shift)
+    shift_note(notes, shift)
     # Behind the TE the H block lies between the two wakes' outer lines.
     wake = max(h_le + total - n_wake - split, p.j_le + split - (n_wake - 1))
     extensions = ((1, (0, min(h_le, p.j_le) - 1)), (1, (wake, h_end - 1)))
     return CascadeGrid(multi, placed, chord, s, gamma, beta1, beta2, "C", first_cell, [("jmin", wall)], None,
                        time.perf_counter() - start, notes, base, shift, extensions)
-
-
-def _periodic_pairs(block: int, pairs, pitch: float) -> tuple[list[Connection], list[BoundaryPatch]]:
-    """The H passage block's periodic connections (upstream and downstream pairs, one pitch apart),
-    the periodic patches on both of its periodic lines, and the saw-tooth inflow / outflow patches
-    that a shifted matching leaves (``pairs`` from ``shifted_pairs``)."""
-    connections = [Connection(block, "jmin", block, "jmax", (1,), name, range_a=ra, range_b=rb,
-                              translation=(0.0, pitch))
-                   for name, (ra, rb) in zip(("periodic_upstream", "periodic_downstream"), pairs[:2])]
-    patches = [BoundaryPatch(block, face, "periodic", f"periodic_{side}", range=pair[k])
-               for k, (face, side) in enumerate((("jmin", "lower"), ("jmax", "upper"))) for pair in pairs[:2]]
-    patches += [BoundaryPatch(block, face, kind, "inlet" if kind == "inflow" else "outlet", range=r)
-                for face, r, kind in pairs[2]]
-    return connections, patches
 
 
 def _half_difference(shift, difference: int, n: int, block: str) -> int:
