@@ -49,7 +49,6 @@ from __future__ import annotations
 
 import dataclasses
 import math
-import os
 import time
 from dataclasses import dataclass, field
 
@@ -59,9 +58,8 @@ from .._arrays import integer_at_least, positive_number
 from .._core import InputError, MeshingError
 from ..airfoil.base_block import clustered_base
 from ..airfoil.cut_lines import edge_line, nose_pair, stretched_line
-from ..airfoil.section import Airfoil, naca, place_section, redistribute
+from ..airfoil.section import place_section, redistribute
 from ..airfoil.wall_spacing import check_first_cell_resolved
-from ..io.airfoil_dat import read_airfoil
 from ..progress import prepare as prepare_progress
 from ..structured.folds import check_unfolded, fold_count, folded_cells, folded_mask
 from ..structured.grid import StructuredGrid
@@ -69,6 +67,7 @@ from ..structured.multiblock import BoundaryPatch, Connection, MultiBlockGrid
 from ..structured.quality import grid_quality, max_growth_along_i
 from ..structured.stretching import tanh_two_sided
 from ..structured.tfi import tfi
+from .blade_section import blade_section, check_blades_apart, segments_cross
 from .blunt_edge import base_figures, base_point_count, blunt_o_loop, checked_base_block, outlet_lines
 from .elliptic_passage import check_method, smooth_passage
 from .periodic_shift import (best_shift, check_shift_range, explicit_shift, least_skew, periodic_pairs, resolve_shift,
@@ -78,7 +77,6 @@ __all__ = ["CascadeGrid", "cascade_grid", "cascade_angles", "TOPOLOGIES"]
 
 TOPOLOGIES = ("H", "O", "C")
 MAX_ANGLE = 89.0  # |angles| beyond this leave no room for a passage (degrees)
-_NACA_POINTS = 1001  # a NACA code is sampled finely: the grid redistributes it again
 
 
 @dataclass
@@ -208,44 +206,6 @@ def cascade_angles(stagger=None, inlet_angle=None, outlet_angle=None) -> tuple[f
     return gamma, gamma if beta1 is None else beta1, gamma if beta2 is None else beta2
 
 
-def _section(blade) -> Airfoil:
-    if isinstance(blade, Airfoil):
-        return blade
-    if isinstance(blade, str) and blade.strip().upper().removeprefix("NACA").strip().isdigit():
-        return naca(blade.strip().upper().removeprefix("NACA").strip(), n=_NACA_POINTS)
-    if isinstance(blade, (str, os.PathLike)):
-        return read_airfoil(blade)
-    raise InputError(f"blade must be an Airfoil, a NACA designation such as '0012' or a coordinate file, got {blade!r}")
-
-
-def _segments_cross(a: np.ndarray, b: np.ndarray) -> bool:
-    """True if any segment of polyline a crosses or touches a segment of polyline b."""
-    p, r = a[:-1, None, :], (a[1:] - a[:-1])[:, None, :]
-    q, s = b[None, :-1, :], (b[1:] - b[:-1])[None, :, :]
-    cross = lambda u, v: u[..., 0] * v[..., 1] - u[..., 1] * v[..., 0]  # noqa: E731
-    den = cross(r, s)
-    qp = q - p
-    with np.errstate(divide="ignore", invalid="ignore"):
-        t, u = cross(qp, s) / den, cross(qp, r) / den
-    return bool(np.any((den != 0) & (t >= 0) & (t <= 1) & (u >= 0) & (u <= 1)))
-
-
-def _tangential_thickness(contour: np.ndarray) -> float:
-    """Largest extent in y of the closed contour along vertical lines (the pitch below which
-    neighbouring blades touch, for sections that every vertical line cuts once)."""
-    closed = np.vstack([contour, contour[:1]])
-    xs = np.linspace(closed[:, 0].min(), closed[:, 0].max(), 801)[1:-1]
-    x0, x1, y0, y1 = closed[:-1, 0], closed[1:, 0], closed[:-1, 1], closed[1:, 1]
-    best = 0.0
-    for x in xs:
-        hit = (x0 - x) * (x1 - x) <= 0
-        hit &= x0 != x1
-        if np.count_nonzero(hit) >= 2:
-            y = y0[hit] + (x - x0[hit]) * (y1[hit] - y0[hit]) / (x1[hit] - x0[hit])
-            best = max(best, float(y.max() - y.min()))
-    return best
-
-
 DEFAULT_BLOCK_THICKNESS = 0.1  # chords: the O or C block around the blade
 THINNER_C_BLOCKS = (0.05, 0.025)  # chords: tried in turn when the default C block folds on the outlet plane
 
@@ -357,7 +317,7 @@ def _algebraic_cascade(blade, pitch, *, chord, stagger, inlet_angle, outlet_angl
                          f"{n_blade} on the blade: use ni >= {n_blade + 8} or fewer blade_points")
     check_first_cell_resolved(first_cell, upstream + downstream + 1.0 + pitch,
                               "the passage reaches ~upstream + downstream + 1 + pitch")
-    foil = _section(blade)
+    foil = blade_section(blade)
     notes: list[str] = list(foil.notes)
     prepare_progress(progress)
     start = time.perf_counter()  # the grid's work only: no imports below it
@@ -386,11 +346,7 @@ def _algebraic_cascade(blade, pitch, *, chord, stagger, inlet_angle, outlet_angl
     s = pitch * chord
     upper = placed[:n_blade][::-1]  # LE -> TE
     lower = placed[n_blade - 1:]    # LE -> TE
-    contour = placed[:-1] if base is None else np.vstack([placed, base[1:-1]])
-    if _segments_cross(np.vstack([contour, contour[:1]]), np.vstack([contour, contour[:1]]) + [0.0, s]):
-        thick = _tangential_thickness(contour) / chord
-        raise InputError(f"pitch {pitch:g} chords is too small: neighbouring blades overlap (the blade's "
-                         f"tangential thickness is {thick:.4g} chords at stagger {gamma:g} deg)")
+    check_blades_apart(placed, base, s, chord, pitch, gamma)
     if topology == "H":
         # The lines across the passage start at the walls with at most 0.4 of their uniform spacing
         # (the inlet and outlet clustering, _passage_block). Beyond that Hermite blending folds and
@@ -778,7 +734,7 @@ def _o_type(placed, upper, lower, s, chord, gamma, beta1, beta2, n_rest, upstrea
     check_unfolded(o_block, "O block around the blade", f"use a thinner O block (o_thickness {o_thickness:g})")
     outer = o_block[:, -1]
     closed = outer
-    if _segments_cross(closed, closed + [0.0, s]):
+    if segments_cross(closed, closed + [0.0, s]):
         raise InputError(f"the O block ({o_thickness:g} chords thick) of one blade overlaps the next blade's at "
                          f"pitch {s / chord:g} chords: use a thinner O block (o_thickness)")
     ds = lambda a, b: float(np.linalg.norm(a - b))  # noqa: E731
@@ -868,7 +824,7 @@ def _c_type(placed, s, chord, gamma, beta1, beta2, n, n_rest, upstream, downstre
     check_unfolded(c_block, "C block around the blade", f"use a thinner C block (o_thickness {thickness:g})",
                    _OutletPlaneFold if at_outlet else MeshingError)
     outer = c_block[:, -1]
-    if _segments_cross(outer, outer + [0.0, s]):
+    if segments_cross(outer, outer + [0.0, s]):
         raise InputError(f"the C block ({thickness:g} chords thick) of one blade overlaps the next blade's at "
                          f"pitch {s / chord:g} chords: use a thinner C block (o_thickness)")
     i_le = n_wake - 1 + n - 1
