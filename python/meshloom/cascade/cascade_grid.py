@@ -17,13 +17,12 @@ H-type (h_passage.py, lecture 3.1, two periodic cuts): one block between blade 0
 blade 0 + (0, pitch), its j = 0 line along blade 0's suction side and the lower periodic line,
 its j = nj - 1 line along blade 1's pressure side and the same periodic line one pitch up.
 
-O-type (``_o_type``): an O block around the blade, marched by the hyperbolic solver a short
-distance from the wall (lines orthogonal to the blade, the first cell exact), inside an H block
-built as above around the O block's outer line, which has no corners. C-type (``_c_type``): a C
-block around the blade and its wake (from the trailing edge along the outlet angle to the outlet;
-the wake cut is a connection of the block with itself) inside an H block from the inlet to the
-outlet. The inner block's outer line is shared point for point with the H block: its upper half
-on the H block's j = 0 line, its lower half (one pitch up, a periodic connection) on j = nj - 1.
+O-type (o_passage.py): an O block around the blade, marched by the hyperbolic solver a short
+distance from the wall, inside an H block built as above around the O block's outer line.
+C-type (``_c_type``): a C block around the blade and its wake (from the trailing edge along the
+outlet angle to the outlet; the wake cut is a connection of the block with itself) inside an H
+block from the inlet to the outlet. The inner block's outer line is shared point for point with
+the H block (inner_block.py).
 
 Periodic shift (the default): the periodic pairs are matched with an index offset per
 extension, point i of the lower line with point i + m of the upper one, so that the lines across
@@ -54,11 +53,12 @@ from ..structured.grid import StructuredGrid
 from ..structured.multiblock import BoundaryPatch, Connection, MultiBlockGrid
 from ..structured.quality import grid_quality, max_growth_along_i
 from .blade_section import blade_section, check_blades_apart, segments_cross
-from .blunt_edge import base_figures, base_point_count, blunt_o_loop, checked_base_block, outlet_lines
+from .blunt_edge import base_figures, base_point_count, checked_base_block, outlet_lines
 from .elliptic_passage import check_method, smooth_passage
-from .h_passage import PassageGrid, auto_shifts, extension_rows, h_type, passage_block
-from .periodic_shift import (explicit_shift, least_skew, periodic_pairs, resolve_shift, shift_candidates, shift_note,
-                             shifted_pairs)
+from .h_passage import PassageGrid, auto_shifts, h_type, passage_block
+from .inner_block import DEFAULT_BLOCK_THICKNESS, block_layers, half_difference, inner_block_note
+from .o_passage import o_type
+from .periodic_shift import explicit_shift, least_skew, resolve_shift, shift_candidates, shift_note, shifted_pairs
 
 __all__ = ["CascadeGrid", "cascade_grid", "cascade_angles", "TOPOLOGIES"]
 
@@ -193,7 +193,6 @@ def cascade_angles(stagger=None, inlet_angle=None, outlet_angle=None) -> tuple[f
     return gamma, gamma if beta1 is None else beta1, gamma if beta2 is None else beta2
 
 
-DEFAULT_BLOCK_THICKNESS = 0.1  # chords: the O or C block around the blade
 THINNER_C_BLOCKS = (0.05, 0.025)  # chords: tried in turn when the default C block folds on the outlet plane
 
 
@@ -240,7 +239,7 @@ def cascade_grid(blade, pitch: float, *, chord: float = 1.0, stagger: float | No
         behind a blunt TE), "C" (a C block around the blade and its wake, see ``_c_type``) or "O" (an
         O block of ``o_layers`` points (default nj // 2) and ``o_thickness`` chords around the blade,
         marched by the hyperbolic solver with the first cell at the wall, inside an H block of ni x nj
-        points built as the H-grid around the O block's outer line; see ``_o_type``).
+        points built as the H-grid around the O block's outer line; see o_passage.py).
     o_thickness: the O or C block's thickness (chords). Default (None) 0.1; a C block whose ends,
         held on the outlet plane, fold at 0.1 chords (its folded cells all in the end columns: a
         steep outlet, NACA 6412 at stagger +-40-60) is built 0.05 chords thick instead, with a note;
@@ -331,8 +330,6 @@ def _algebraic_cascade(blade, pitch, *, chord, stagger, inlet_angle, outlet_angl
     if base_walled:
         base = clustered_base(base[0], base[-1], first_cell * chord)
     s = pitch * chord
-    upper = placed[:n_blade][::-1]  # LE -> TE
-    lower = placed[n_blade - 1:]    # LE -> TE
     check_blades_apart(placed, base, s, chord, pitch, gamma)
     if topology == "H":
         # The lines across the passage start at the walls with at most 0.4 of their uniform spacing
@@ -350,9 +347,8 @@ def _algebraic_cascade(blade, pitch, *, chord, stagger, inlet_angle, outlet_angl
         built = h_type(placed, section, s, chord, gamma, beta1, beta2, n_blade, n_rest, upstream, downstream, nj,
                        first_cell, le_ds, te_ds, n_base, nose, orthogonal, progress, notes, base, shift)
     elif topology == "O":
-        built = _o_type(placed, upper, lower, s, chord, gamma, beta1, beta2, n_rest, upstream, downstream, nj,
-                        first_cell, DEFAULT_BLOCK_THICKNESS if o_thickness is None else o_thickness, o_layers, nose,
-                        orthogonal, progress, notes, pitch, base, shift)
+        built = o_type(placed, s, chord, gamma, beta1, beta2, n_blade, n_rest, upstream, downstream, nj, first_cell,
+                       o_thickness, o_layers, nose, orthogonal, progress, notes, base, shift)
     else:
         built = _c_passage(placed, s, chord, gamma, beta1, beta2, n_blade, n_rest, upstream, downstream, nj,
                            first_cell, o_thickness, o_layers, le_ds, te_ds, nose, orthogonal, progress, notes, base,
@@ -398,118 +394,6 @@ def _c_passage(placed, s, chord, gamma, beta1, beta2, n_blade, n_rest, upstream,
                        "here, use topology 'O' or 'H', or more points")
 
 
-def _block_layers(layers: int | None, nj: int, first_cell: float, thickness: float, kind: str,
-                  notes: list[str]) -> int:
-    """Points across the O or C block: ``layers`` (o_layers) as given, by default nj // 2 (at least 9)
-    or, where those do not fit a first cell that large in the block (NACA 2412, first cell 5e-3,
-    nj 49: 24 points need 0.115 chords of 0.1), the points that take 3/4 of the uniform count."""
-    n = integer_at_least(max(nj // 2, 9) if layers is None else layers, "o_layers", 5)
-    if layers is None and first_cell * (n - 1) >= thickness:
-        fit = math.floor(0.75 * thickness / first_cell + 1e-9)
-        if fit >= 5:
-            notes.append(f"the {kind} block has {fit} points across, not the default {n}: from a first cell of "
-                         f"{first_cell:g} chords those do not fit in {thickness:g} chords")
-            return fit
-    if first_cell * (n - 1) >= thickness:
-        change = "fewer o_layers" if layers is not None else "a smaller first_cell"
-        raise InputError(f"first cell {first_cell:g} chords cannot grow over {n} {kind}-block points to "
-                         f"o_thickness {thickness:g} chords: use a thicker {kind} block or {change}")
-    return n
-
-
-def _o_type(placed, upper, lower, s, chord, gamma, beta1, beta2, n_rest, upstream, downstream, nj, first_cell,
-            o_thickness, o_layers, nose, orthogonal, progress, notes, pitch, base=None,
-            shift=(0, 0)) -> PassageGrid:
-    """O-type passage grid: an O block around blade 0 (clockwise from its trailing edge, marched
-    by the hyperbolic solver from the first cell to ``o_thickness`` chords) and the H block of the
-    passage built around the O block's outer line instead of the blade, which has no corners: the
-    outer line's upper half is part of the H block's j = 0 line, its lower half + one pitch part of
-    the j = nj - 1 line, both point for point (the second a periodic connection, one pitch apart).
-    The H block's lines leave the outer line orthogonally with the O block's outer spacing.
-    Around a blunt trailing edge the loop takes in the base (``base``, lower TE -> upper TE) and
-    starts at its middle point, where the outer line's two halves then meet (see blunt_o_loop)."""
-    from ..structured.hyperbolic import hyperbolic, layer_distances  # loaded already; tests patch it here
-
-    o_thickness = positive_number(o_thickness, "o_thickness")
-    n_o = _block_layers(o_layers, nj, first_cell, o_thickness, "O", notes)
-    # Clockwise from the TE (or the base's middle): lower surface, LE at n - 1, upper surface.
-    loop = placed[::-1][:-1] if base is None else blunt_o_loop(placed, base)
-    n = (len(loop) + 2) // 2
-    n_rest -= n - len(upper)  # the outer line's base part takes points from the extensions: ni in all
-    if n_rest < 10:
-        raise InputError(f"ni leaves {n_rest - 2} points for the inflow and outflow extensions after the O "
-                         f"block's {n} on each side of the blade (its base included): use a larger ni")
-    distances = layer_distances(n_o, first_cell * chord, o_thickness * chord)
-    try:
-        o_block = hyperbolic(loop, distances, periodic=True, progress=progress, name="o-block").points
-    except MeshingError as error:
-        if base is None:
-            raise
-        gap = float(np.linalg.norm(base[-1] - base[0])) / chord
-        raise MeshingError(f"{error}: the O block does not turn around the blunt trailing edge's base ({gap:.3g} "
-                           f"chords, {len(base)} points) with a first cell of {first_cell:g} chords; give a "
-                           "te_spacing near the base's thickness, a smaller first_cell, or use topology 'C' or 'H' "
-                           "(a base block behind the trailing edge)") from None
-    check_unfolded(o_block, "O block around the blade", f"use a thinner O block (o_thickness {o_thickness:g})")
-    outer = o_block[:, -1]
-    closed = outer
-    if segments_cross(closed, closed + [0.0, s]):
-        raise InputError(f"the O block ({o_thickness:g} chords thick) of one blade overlaps the next blade's at "
-                         f"pitch {s / chord:g} chords: use a thinner O block (o_thickness)")
-    ds = lambda a, b: float(np.linalg.norm(a - b))  # noqa: E731
-    spacing = distances[-1] - distances[-2]
-
-    def build(shift, trial_notes):
-        m1, m2 = shift
-        half = _half_difference(shift, m2 - m1, n, "an O block")
-        # The outer line is split at the TE and opposite the LE, the front split moved by (m2 - m1) / 2
-        # points so that its lower half, the upper wall, has m2 - m1 more points than its upper half.
-        # (Moving the rear split instead, off the TE, folded the tail in every case tried.)
-        split = n - 1 + half
-        o_upper, o_lower = outer[split:2 * n - 1], outer[:split + 1][::-1]  # front -> rear
-        # The extensions get the points the lower wall took from the upper: ni in all.
-        return passage_block(o_upper, o_lower, s, chord, gamma, beta1, beta2, n_rest + (m2 - m1) // 2, upstream,
-                             downstream, ds(o_upper[1], o_upper[0]), ds(o_upper[-1], o_upper[-2]), nj, spacing,
-                             nose, orthogonal, progress, trial_notes, shift=shift), split
-
-    if shift == "auto":  # from the spacings of the unshifted halves; the split moves by a few points only
-        m1, m2 = auto_shifts(outer[n - 1], outer[0], s, chord, beta1, beta2, n_rest, upstream, downstream,
-                             ds(outer[n], outer[n - 1]), ds(outer[1], outer[0]), n)
-        m2 -= (m2 - m1) % 2  # the halves differ by an even count
-        shift, (p, split) = least_skew(build, shift_candidates(m1, m2, parity=True), notes)
-    else:
-        p, split = explicit_shift(build, shift, notes)
-    m1, m2 = shift
-    points, i_le, i_te, orthogonal = p.points, p.i_le, p.i_te, p.orthogonal
-    h = StructuredGrid(points, name="passage")
-    ni = len(points)
-    pairs = shifted_pairs(i_le, i_te, ni - 1, m1, m2)
-    connections = [Connection(0, "imin", 0, "imax", (1,), "branch-cut"),
-                   Connection(1, "jmin", 0, "jmax", (1,), "o-upper", range_a=(i_le, i_te), range_b=(split, 2 * n - 2)),
-                   Connection(1, "jmax", 0, "jmax", (-1,), "o-lower", range_a=(p.j_le, p.j_te), range_b=(0, split),
-                              translation=(0.0, -s))]
-    periodic_connections, periodic_patches = periodic_pairs(1, pairs, s)
-    connections += periodic_connections
-    boundaries = [BoundaryPatch(0, "jmin", "wall", "blade"),
-                  BoundaryPatch(1, "imin", "inflow", "inlet"), BoundaryPatch(1, "imax", "outflow", "outlet")]
-    boundaries += periodic_patches
-    multi = MultiBlockGrid([StructuredGrid(o_block, name="o-block"), h], connections, boundaries)
-    multi.check(1e-12)
-    _inner_block_note(notes, "O")
-    shift_note(notes, shift)
-    if base is None:
-        notes.append("an O block around a sharp trailing edge has a singular corner there")
-    else:
-        notes.append(f"the O block closes around the blunt trailing edge: its base is part of the wall "
-                     f"({len(base)} points, corners included)")
-    walls = [("jmin", (0, 2 * n - 2))]
-    if base is not None:  # the base's corners end wall ranges, so the report leaves them out as edges
-        corner = (len(base) - 1) // 2
-        ends = (0, corner, 2 * n - 2 - corner, 2 * n - 2)
-        walls = [("jmin", (a, b)) for a, b in zip(ends[:-1], ends[1:])]
-    return PassageGrid(multi, placed, walls, None, notes, shift, extension_rows(1, p, ni))
-
-
 def _c_type(placed, s, chord, gamma, beta1, beta2, n, n_rest, upstream, downstream, nj, first_cell, thickness,
             layers, le_ds, te_ds, nose, orthogonal, progress, notes, base=None, shift=(0, 0)) -> PassageGrid:
     """C-type passage grid: a C block around blade 0 and its wake (the wake line leaves the trailing
@@ -523,7 +407,7 @@ def _c_type(placed, s, chord, gamma, beta1, beta2, n, n_rest, upstream, downstre
     from ..structured.hyperbolic import hyperbolic, layer_distances  # loaded already; tests patch it here
 
     thickness = positive_number(thickness, "o_thickness")
-    n_c = _block_layers(layers, nj, first_cell, thickness, "C", notes)
+    n_c = block_layers(layers, nj, first_cell, thickness, "C", notes)
     n_up = min(max(5, int(round(n_rest * upstream / (upstream + downstream)))), n_rest - 5)
     n_wake = n_rest - n_up  # with the TE, so that the passage block gets ni points
     if base is None:
@@ -554,7 +438,7 @@ def _c_type(placed, s, chord, gamma, beta1, beta2, n, n_rest, upstream, downstre
         if abs(m2) > n_wake - 2:
             raise InputError(f"periodic shift {shift}: the downstream offset {m2} is out of range, |offset| must be "
                              f"at most {n_wake - 2} around a C block (the wake has {n_wake} points)")
-        half = _half_difference(shift, m1 - m2, n, "a C block")
+        half = half_difference(shift, m1 - m2, n, "a C block")
         # The H block's walls: the outer line split opposite the LE, moved by (m1 - m2) / 2 points so
         # that the upper branch has m1 - m2 more points, each branch cut short by the downstream shift
         # (the outer line's last points past the H block's oblique outlet are outflow).
@@ -577,7 +461,7 @@ def _c_type(placed, s, chord, gamma, beta1, beta2, n, n_rest, upstream, downstre
     m1, m2 = shift
     points, h_le, h_end, orthogonal = p.points, p.i_le, len(p.points) - 1, p.orthogonal
     (up_a, up_b), _, teeth = shifted_pairs(h_le, h_end, h_end, m1, 0)
-    _inner_block_note(notes, "C")
+    inner_block_note(notes, "C")
     h = StructuredGrid(points, name="passage")
     blocks = [StructuredGrid(c_block, name="c-block"), h]
     if base is None:
@@ -615,26 +499,6 @@ def _c_type(placed, s, chord, gamma, beta1, beta2, n, n_rest, upstream, downstre
     wake = max(h_le + total - n_wake - split, p.j_le + split - (n_wake - 1))
     extensions = ((1, (0, min(h_le, p.j_le) - 1)), (1, (wake, h_end - 1)))
     return PassageGrid(multi, placed, [("jmin", wall)], None, notes, shift, extensions)
-
-
-def _half_difference(shift, difference: int, n: int, block: str) -> int:
-    """Half the offsets' difference: the points by which the inner block's outer line moves its front
-    split. InputError unless the difference is even and leaves points on both halves."""
-    if difference % 2:
-        raise InputError(f"periodic shift {shift}: around {block} the two offsets must differ by an even "
-                         f"number of points (they differ by {difference})")
-    if abs(difference) // 2 > n - 9:
-        raise InputError(f"periodic shift {shift}: around {block} the two offsets may differ by at most "
-                         f"{2 * (n - 9)} points here (they differ by {difference})")
-    return difference // 2
-
-
-def _inner_block_note(notes: list[str], kind: str) -> None:
-    """The passage block's fallback note, reworded: around an O or C block it is not at the wall."""
-    fallback = "Hermite (orthogonal) blending at the blade folded this passage; the grid is linear TFI"
-    if fallback in notes:
-        notes[notes.index(fallback)] = (f"the passage block around the {kind} block is linear TFI (Hermite blending "
-                                        f"there folded); the {kind} block holds the wall spacing and orthogonality")
 
 
 class _OutletPlaneFold(MeshingError):
