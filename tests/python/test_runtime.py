@@ -1,7 +1,6 @@
-"""Properties of the compiled core as a Python user meets it: the GIL, both VTK builds, the README."""
-import re
+"""Properties of the compiled core as a Python user meets it: the GIL, both VTK builds, Ctrl-C.
+(The README's examples run in test_docs.py, with the guide's.)"""
 import threading
-from pathlib import Path
 
 import numpy as np
 import pytest
@@ -10,8 +9,6 @@ import meshloom
 from meshloom import _core
 from meshloom.examples import tfi as examples
 from meshloom.structured import block_faces, tfi3d
-
-README = Path(__file__).resolve().parents[2] / "README.md"
 
 
 def test_long_calls_release_the_gil():
@@ -53,15 +50,6 @@ def test_backends_are_reachable_from_python():
     assert tets.shape[1] == 4 and len(tets) >= 20
     with pytest.raises(meshloom.InputError, match="duplicates"):
         _core.backends.delaunay_2d(np.array([[0, 0], [1, 0], [0, 1], [1, 0]], float))
-
-
-def test_readme_python_examples_run(tmp_path, monkeypatch):
-    code = re.findall(r"```python\n(.*?)```", README.read_text(), flags=re.S)
-    assert len(code) >= 2, "the README has Python examples"
-    monkeypatch.chdir(tmp_path)
-    for block in code:
-        exec(compile(block, "README.md", "exec"), {})
-    assert (tmp_path / "channel.x").exists() and (tmp_path / "channel.vts").exists()
 
 
 def test_ctrl_c_stops_a_long_call_cleanly():
