@@ -5,7 +5,7 @@ VPY    := $(VENV)/bin/python
 JOBS   ?= 2
 DEMO_DIR ?= demo-output
 
-.PHONY: all install system-deps venv test test-cpp test-python test-consumer demo bench clean
+.PHONY: all install system-deps venv test test-cpp test-python test-consumer demo bench docs clean
 
 all: install
 
@@ -49,6 +49,14 @@ demo: install
 bench: install
 	$(VPY) -m pip install --quiet scikit-image
 	$(VPY) benchmarks/run.py --output BENCHMARKS.md
+
+# The user guide and the API reference, warnings as errors. The API pages are read from the sources
+# by static analysis, so this needs the docs tools only, not the C++ build.
+DOCS_DIR ?= build/docs
+docs: $(VPY)
+	$(VPY) -m pip install --quiet -r docs/requirements.txt
+	NO_MKDOCS_2_WARNING=1 DISABLE_MKDOCS_2_WARNING=true $(VPY) -m mkdocs build --strict --site-dir $(DOCS_DIR)
+	@echo "docs: open $(DOCS_DIR)/index.html"
 
 clean:
 	rm -rf build $(VENV) $(DEMO_DIR)
