@@ -1,10 +1,10 @@
 """Writes the API reference at build time (mkdocs-gen-files): one page per public module of the
 meshloom package, found by walking python/meshloom, so that a module added later appears without
 editing the docs. Private modules (any part of the dotted name starting with "_": meshloom._core,
-meshloom._arrays, io._vtk_xml) and __main__ are skipped.
+meshloom._arrays, io._vtk_xml, __main__) are skipped.
 
 A module's page renders its docstring and members. A package's page renders its docstring, the
-members its __init__ defines itself, a table of the names it exports (``__all__``) with the module
+members its __init__ defines itself (and those it exports from a private module), a table of the names it exports (``__all__``) with the module
 each one is defined in, and its modules; the exported names are documented once, on the page of
 the module that defines them. Everything is read by static analysis (griffe): the compiled module
 is not needed."""
@@ -106,8 +106,16 @@ def exports(package: griffe.Module) -> list[tuple[str, str]]:
 
 def package_page(root: griffe.Module, package: griffe.Module, page: Path) -> str:
     names = exports(package)
-    local = [name for name, path in names if path == f"{package.path}.{name}"
-             and not package.members[name].is_module]
+    # Rendered here: what the __init__ defines, and what it exports from a private module of its
+    # own (which has no page).
+    def here(name: str, path: str) -> bool:
+        target = find(root, path)
+        if target is None or resolved(target) is None or resolved(target).is_module:
+            return False
+        return path == f"{package.path}.{name}" or (
+            path.startswith(package.path + ".") and not is_public(path.rsplit(".", 1)[0]))
+
+    local = [name for name, path in names if here(name, path)]
     members = "[" + ", ".join(local) + "]" if local else "false"
     out = [f"# `{package.path}`\n", f"::: {package.path}\n    options:\n      members: {members}\n"]
     rows = []
@@ -142,8 +150,6 @@ def main() -> None:
                        extensions=griffe.load_extensions(str(ROOT / "docs" / "griffe_meshloom.py")))
     nav = mkdocs_gen_files.Nav()
     for module in modules(root):
-        if module.name == "__main__":
-            continue
         page = page_of(module)
         nav[tuple(module.path.split("."))] = page.relative_to("reference").as_posix()
         with mkdocs_gen_files.open(page, "w") as out:

@@ -6,8 +6,9 @@ changing them in the code.
   entry per line, continued on indented lines) become Markdown lists, one item per entry, where
   Markdown would run them together into one paragraph; only lines that start with the names of the
   function's parameters or the class's attributes count.
-- ``<`` outside code is escaped (``"periodic_<label>"`` is text, not an HTML tag); Sphinx roles
-  (``:func:`x```) and the ``::`` of literal blocks are dropped.
+- ``<`` outside code is escaped (``"periodic_<label>"`` is text, not an HTML tag), and so is the
+  ``[`` of ``data[k][j]`` (indexing, not a cross-reference); Sphinx roles (``:func:`x```) and the
+  ``::`` of literal blocks are dropped.
 - An attribute without a docstring takes its trailing comment as one, or else the comment right
   above it: dataclass fields and constants are documented that way here
   (``iterations: int  # outer (Picard) iterations``).
@@ -25,47 +26,57 @@ import griffe
 
 _NAME = r"[A-Za-z_][A-Za-z0-9_]*"
 _ENTRY = re.compile(rf"^(?P<names>{_NAME}(?:\s*(?:,|/|\band\b)\s*{_NAME})*)(?::\s+|\s{{2,}})(?P<text>\S.*)$")
-_CODE_SPAN = re.compile(r"(``.+?``|`[^`]+`)")
+_CODE_SPAN = re.compile(r"(``.+?``|`[^`]+`)", re.S)
 
 
-def _escape(line: str) -> str:
-    """``line`` with < outside code spans escaped and Sphinx roles dropped."""
-    parts = _CODE_SPAN.split(line)
+def _escape(text: str) -> str:
+    """``text`` with < and ][ outside code spans escaped and Sphinx roles dropped."""
+    text = re.sub(r":(?:func|class|meth|mod|attr|data|obj):(?=`)", "", text)
+    parts = _CODE_SPAN.split(text)
     for k in range(0, len(parts), 2):  # the even parts are outside code spans
-        parts[k] = re.sub(r":(?:func|class|meth|mod|attr|data|obj):(?=`)", "", parts[k]).replace("<", "&lt;")
+        # data[k][j] is indexing, not a cross-reference
+        parts[k] = parts[k].replace("<", "&lt;").replace("][", "]\\[")
     return "".join(parts)
 
 
 def markdown(text: str, names: set[str]) -> str:
     """A docstring as Markdown (see the module documentation)."""
     lines = text.split("\n")
-    out: list[str] = []
+    out: list[tuple[str, bool]] = []  # (line, whether it is text to escape: not a code block)
     in_code = False   # an indented block after a blank line: kept as it is (a code block)
     in_list = False   # inside a list made from entries
     for k, line in enumerate(lines):
-        blank = not line.strip()
-        if blank:
-            out.append(line)
+        if not line.strip():
+            out.append((line, not in_code))
             in_list = False
             continue
         previous_blank = k == 0 or not lines[k - 1].strip()
         if line.startswith("    ") and (previous_blank or in_code) and not in_list:
             in_code = True
-            out.append(line)
+            out.append((line, False))
             continue
         in_code = False
         entry = _ENTRY.match(line)
         if entry and names and all(n in names for n in re.findall(_NAME, entry["names"]) if n != "and"):
-            if out and out[-1].strip() and not in_list:
-                out.append("")  # a list needs a blank line before it
-            out.append(f"- `{entry['names']}`: {_escape(entry['text'])}")
+            if out and out[-1][0].strip() and not in_list:
+                out.append(("", True))  # a list needs a blank line before it
+            out.append((f"- `{entry['names']}`: {entry['text']}", True))
             in_list = True
+        elif in_list:
+            out.append(("    " + line.strip(), True))
+        else:
+            out.append((line, True))
+    # Escape runs of text lines together: a code span may continue on the next line.
+    chunks, run = [], []
+    for line, is_text in out + [("", False)]:
+        if is_text:
+            run.append(line)
             continue
-        if in_list:
-            out.append("    " + _escape(line.strip()))
-            continue
-        out.append(_escape(line))
-    return re.sub(r"(?<=\S)::$", ":", "\n".join(out), flags=re.M)
+        if run:
+            chunks.append(_escape("\n".join(run)))
+            run = []
+        chunks.append(line)
+    return re.sub(r"(?<=\S)::$", ":", "\n".join(chunks[:-1]), flags=re.M)
 
 
 def _trailing_comment(lines: list[str]) -> str:
@@ -102,7 +113,10 @@ def _comment_above(lines: list[str], lineno: int) -> str:
 
 class MeshloomDocs(griffe.Extension):
     def on_attribute_instance(self, *, node, attr: griffe.Attribute, agent, **kwargs) -> None:
-        if attr.docstring is not None or attr.lineno is None:
+        if attr.docstring is not None:
+            attr.docstring.value = markdown(attr.docstring.value, set())
+            return
+        if attr.lineno is None:
             return
         module = attr.module
         value = str(attr.value) if attr.value is not None else ""
