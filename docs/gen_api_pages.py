@@ -6,7 +6,9 @@ meshloom._arrays, io._vtk_xml, __main__) are skipped.
 A module's page renders its docstring and members. A package's page renders its docstring, the
 members its __init__ defines itself (and those it exports from a private module), a table of the names it exports (``__all__``) with the module
 each one is defined in, and its modules; the exported names are documented once, on the page of
-the module that defines them. Everything is read by static analysis (griffe): the compiled module
+the module that defines them (a cross-reference to the package-level name, such as
+[StructuredGrid][meshloom.structured.StructuredGrid] in the guide, leads there: mkdocstrings
+follows the import). Everything is read by static analysis (griffe): the compiled module
 is not needed."""
 from __future__ import annotations
 
