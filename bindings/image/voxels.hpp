@@ -6,7 +6,7 @@
 #include <vector>
 
 #include "convert.hpp"
-#include "meshloom/image/region_growing.hpp"
+#include "meshloom/image/voxels.hpp"
 
 namespace meshloom::bindings {
 

@@ -4,7 +4,7 @@
 // much cheaper divisions when a flat index is split into (i, j, k).
 #include <cstddef>
 
-#include "meshloom/image/region_growing.hpp"
+#include "meshloom/image/voxels.hpp"
 
 namespace meshloom::image {
 

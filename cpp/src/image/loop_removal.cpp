@@ -8,7 +8,9 @@
 #include <unordered_map>
 
 #include "meshloom/errors.hpp"
+#include "meshloom/image/region_growing.hpp"
 #include "meshloom/image/skeleton.hpp"
+#include "meshloom/image/topology.hpp"
 #include "voxel_box.hpp"
 
 namespace meshloom::image {

@@ -8,7 +8,7 @@
 #include <cstdint>
 #include <vector>
 
-#include "meshloom/image/region_growing.hpp"
+#include "meshloom/image/voxels.hpp"
 
 namespace meshloom::image::detail {
 

@@ -10,7 +10,7 @@
 #include <array>
 #include <vector>
 
-#include "meshloom/image/marching_tetrahedra.hpp"  // VoxelGeometry
+#include "meshloom/image/voxels.hpp"
 #include "meshloom/progress.hpp"
 
 namespace meshloom::image {

@@ -11,7 +11,7 @@
 #include <cstdint>
 #include <vector>
 
-#include "meshloom/image/region_growing.hpp"  // VoxelIndex, VoxelGeometry
+#include "meshloom/image/voxels.hpp"
 #include "meshloom/progress.hpp"
 
 namespace meshloom::image {

@@ -29,9 +29,8 @@
 #include <cstdint>
 #include <vector>
 
-#include "meshloom/image/marching_tetrahedra.hpp"
-#include "meshloom/image/region_growing.hpp"
-#include "meshloom/image/topology.hpp"
+#include "meshloom/image/topology.hpp"  // MaskTopology
+#include "meshloom/image/voxels.hpp"
 #include "meshloom/progress.hpp"
 
 namespace meshloom::image {

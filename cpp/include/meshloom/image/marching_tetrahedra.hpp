@@ -8,23 +8,13 @@
 //
 // The volume is streamed two z-slices at a time and only cubes that straddle the iso-value do any
 // work, so memory is the output plus two slices of edge indices.
-#include <array>
-#include <cstddef>
 #include <cstdint>
 
+#include "meshloom/image/voxels.hpp"
 #include "meshloom/mesh_types.hpp"
 #include "meshloom/progress.hpp"
 
 namespace meshloom::image {
-
-// Where voxel index (i, j, k) sits in patient space (mm): origin + direction * (spacing * ijk);
-// the columns of `direction` are the physical directions of the i, j, k axes (ITK convention).
-struct VoxelGeometry {
-  std::array<std::size_t, 3> size{0, 0, 0};  // voxels along i, j, k
-  std::array<double, 3> spacing{1, 1, 1};
-  std::array<double, 3> origin{0, 0, 0};
-  std::array<double, 9> direction{1, 0, 0, 0, 1, 0, 0, 0, 1};  // row-major 3x3
-};
 
 // values: size[0] * size[1] * size[2] samples, i fastest (index i + size[0] * (j + size[1] * k)),
 // i.e. a C-order numpy array indexed [k, j, i]. Returns triangles whose normals point out of

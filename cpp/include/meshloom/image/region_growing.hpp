@@ -8,17 +8,14 @@
 // the two is reassigned to the background. Afterwards every link of the split is backed by a face
 // path, so the object's 6-connected components are exactly the components Marching Tetrahedra
 // sees, and its surface has one component per 6-connected component (plus one per enclosed cavity).
-#include <array>
 #include <cstddef>
 #include <cstdint>
 #include <vector>
 
-#include "meshloom/image/marching_tetrahedra.hpp"
+#include "meshloom/image/voxels.hpp"
 #include "meshloom/progress.hpp"
 
 namespace meshloom::image {
-
-using VoxelIndex = std::array<std::size_t, 3>;  // (i, j, k)
 
 // The mask (size[0] * size[1] * size[2] bytes, i fastest, 1 = object) of the voxels with
 // lower <= value <= upper that a face path inside that range joins to a seed, after the post-check

@@ -15,7 +15,7 @@
 #include <cstdint>
 #include <vector>
 
-#include "meshloom/image/region_growing.hpp"
+#include "meshloom/image/voxels.hpp"
 #include "meshloom/progress.hpp"
 
 namespace meshloom::image {

@@ -13,7 +13,7 @@
 #include <cstdint>
 #include <vector>
 
-#include "meshloom/image/region_growing.hpp"
+#include "meshloom/image/voxels.hpp"
 
 namespace meshloom::image {
 
