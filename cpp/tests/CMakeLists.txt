@@ -1,35 +1,38 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
+# One test file per algorithm, in the folder of its area: <area>/test_<algorithm>.cpp. Helpers that
+# several tests share are in support/.
 add_executable(meshloom_tests
   test_backends.cpp
-  test_stretching.cpp
-  test_curve.cpp
-  test_tfi.cpp
-  test_domain_vertex.cpp
-  test_hyperbolic.cpp
-  test_hyperbolic_3d.cpp
-  test_marching_tetrahedra.cpp
-  test_region_growing.cpp
-  test_boundary_points.cpp
-  test_topology.cpp
-  test_skeleton.cpp
-  test_loop_removal.cpp
-  test_fuzzy_connectedness.cpp
-  test_quality.cpp
+  structured/test_stretching.cpp
+  structured/test_curve.cpp
+  structured/test_tfi.cpp
+  structured/test_domain_vertex.cpp
+  structured/test_hyperbolic.cpp
+  structured/test_hyperbolic_3d.cpp
+  structured/test_quality.cpp
+  structured/test_successive_layers.cpp
+  structured/test_elliptic.cpp
+  structured/test_elliptic_thin.cpp
+  structured/test_elliptic_translated.cpp
+  structured/test_elliptic_3d.cpp
+  structured/test_elliptic_3d_wall.cpp
+  structured/test_elliptic_3d_slide.cpp
+  structured/test_elliptic_3d_hold.cpp
+  structured/test_elliptic_3d_tm.cpp
+  structured/test_elliptic_3d_mixed.cpp
+  structured/test_edge_curve.cpp
   test_airfoil.cpp
-  test_successive_layers.cpp
-  test_elliptic.cpp
-  test_elliptic_3d.cpp
-  test_elliptic_3d_wall.cpp
-  test_elliptic_3d_slide.cpp
-  test_elliptic_3d_hold.cpp
-  test_elliptic_3d_tm.cpp
-  test_elliptic_3d_mixed.cpp
-  test_edge_curve.cpp
-  test_elliptic_thin.cpp
-  test_elliptic_translated.cpp
-  test_cgns.cpp
+  image/test_marching_tetrahedra.cpp
+  image/test_region_growing.cpp
+  image/test_boundary_points.cpp
+  image/test_topology.cpp
+  image/test_skeleton.cpp
+  image/test_loop_removal.cpp
+  image/test_fuzzy_connectedness.cpp
+  io/test_cgns.cpp
 )
+target_include_directories(meshloom_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(meshloom_tests PRIVATE meshloom::meshloom GTest::gtest_main)
 gtest_discover_tests(meshloom_tests DISCOVERY_TIMEOUT 60)

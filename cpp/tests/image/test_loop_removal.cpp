@@ -2,10 +2,10 @@
 
 #include <cmath>
 
-#include "mask_shapes.hpp"
 #include "meshloom/errors.hpp"
 #include "meshloom/image/loop_removal.hpp"
 #include "meshloom/image/topology.hpp"
+#include "support/mask_shapes.hpp"
 
 using namespace meshloom;
 using namespace meshloom::image;

@@ -4,9 +4,9 @@
 #include <array>
 #include <cmath>
 
-#include "elliptic_3d_cases.hpp"
 #include "meshloom/errors.hpp"
 #include "meshloom/structured/elliptic_3d.hpp"
+#include "support/elliptic_3d_cases.hpp"
 
 using namespace meshloom;
 using namespace meshloom::structured;

@@ -6,7 +6,7 @@
 
 #include "meshloom/errors.hpp"
 #include "meshloom/structured/edge_curve.hpp"
-#include "vec3.hpp"
+#include "support/vec3.hpp"
 
 using namespace meshloom;
 using namespace meshloom::structured;

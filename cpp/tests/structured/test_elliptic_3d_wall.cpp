@@ -5,9 +5,9 @@
 #include <cmath>
 #include <limits>
 
-#include "elliptic_3d_cases.hpp"
 #include "meshloom/errors.hpp"
 #include "meshloom/structured/elliptic_3d.hpp"
+#include "support/elliptic_3d_cases.hpp"
 
 using namespace meshloom;
 using namespace meshloom::structured;

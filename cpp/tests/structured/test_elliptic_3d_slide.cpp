@@ -4,11 +4,11 @@
 #include <array>
 #include <cmath>
 
-#include "elliptic_3d_cases.hpp"
 #include "meshloom/errors.hpp"
 #include "meshloom/structured/elliptic_3d.hpp"
 #include "meshloom/structured/face_surface.hpp"
-#include "vec3.hpp"
+#include "support/elliptic_3d_cases.hpp"
+#include "support/vec3.hpp"
 
 using namespace meshloom;
 using namespace meshloom::structured;

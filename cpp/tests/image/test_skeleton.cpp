@@ -3,10 +3,10 @@
 #include <cmath>
 #include <random>
 
-#include "mask_shapes.hpp"
 #include "meshloom/errors.hpp"
 #include "meshloom/image/skeleton.hpp"
 #include "meshloom/image/topology.hpp"
+#include "support/mask_shapes.hpp"
 
 using namespace meshloom;
 using namespace meshloom::image;

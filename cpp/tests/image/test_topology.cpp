@@ -4,10 +4,10 @@
 #include <set>
 #include <utility>
 
-#include "mask_shapes.hpp"
 #include "meshloom/errors.hpp"
 #include "meshloom/image/marching_tetrahedra.hpp"
 #include "meshloom/image/topology.hpp"
+#include "support/mask_shapes.hpp"
 
 using namespace meshloom;
 using namespace meshloom::image;

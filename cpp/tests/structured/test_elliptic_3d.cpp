@@ -4,10 +4,10 @@
 #include <functional>
 #include <limits>
 
-#include "elliptic_3d_cases.hpp"
 #include "meshloom/errors.hpp"
 #include "meshloom/structured/elliptic_3d.hpp"
 #include "meshloom/structured/hyperbolic_3d.hpp"
+#include "support/elliptic_3d_cases.hpp"
 
 using namespace meshloom;
 using namespace meshloom::structured;
