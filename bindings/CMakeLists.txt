@@ -19,10 +19,10 @@ pybind11_add_module(_core MODULE
   image/loop_removal.cpp
   image/fuzzy_connectedness.cpp
   structured/quality.cpp
-  structured/airfoil.cpp
   structured/successive_layers.cpp
   structured/elliptic.cpp
   structured/elliptic_3d.cpp
+  airfoil/section.cpp
   io/cgns.cpp
 )
 target_include_directories(_core PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})

@@ -19,7 +19,7 @@ void bind_boundary_points(py::module_& m);
 void bind_loop_removal(py::module_& m);
 void bind_fuzzy_connectedness(py::module_& m);
 void bind_quality(py::module_& m);
-void bind_airfoil(py::module_& m);
+void bind_airfoil_section(py::module_& m);
 void bind_successive_layers(py::module_& m);
 void bind_elliptic(py::module_& m);
 void bind_elliptic_3d(py::module_& m);
@@ -56,10 +56,11 @@ PYBIND11_MODULE(_core, m) {
   meshloom::bindings::bind_loop_removal(image);
   meshloom::bindings::bind_fuzzy_connectedness(image);
   meshloom::bindings::bind_quality(structured);
-  meshloom::bindings::bind_airfoil(structured);
   meshloom::bindings::bind_successive_layers(structured);
   meshloom::bindings::bind_elliptic(structured);
   meshloom::bindings::bind_elliptic_3d(structured);
+  auto airfoil = m.def_submodule("airfoil", "Airfoil sections: NACA 4- and 5-digit sections, contour checks and point redistribution");
+  meshloom::bindings::bind_airfoil_section(airfoil);
   auto io = m.def_submodule("io", "Grid file formats that need a C++ library (CGNS)");
   meshloom::bindings::bind_cgns(io);
 }

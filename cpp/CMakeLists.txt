@@ -27,7 +27,6 @@ add_library(meshloom SHARED
   src/structured/hyperbolic.cpp
   src/structured/hyperbolic_3d.cpp
   src/structured/quality.cpp
-  src/structured/airfoil.cpp
   src/structured/successive_layers.cpp
   src/image/marching_tetrahedra.cpp
   src/image/region_growing.cpp
@@ -44,6 +43,7 @@ add_library(meshloom SHARED
   src/structured/edge_curve.cpp
   src/structured/line_multigrid.cpp
   src/structured/nested_dissection.cpp
+  src/airfoil/section.cpp
 )
 add_library(meshloom::meshloom ALIAS meshloom)
 set_target_properties(meshloom PROPERTIES

@@ -23,7 +23,7 @@ add_executable(meshloom_tests
   structured/test_elliptic_3d_tm.cpp
   structured/test_elliptic_3d_mixed.cpp
   structured/test_edge_curve.cpp
-  test_airfoil.cpp
+  airfoil/test_section.cpp
   image/test_marching_tetrahedra.cpp
   image/test_region_growing.cpp
   image/test_boundary_points.cpp

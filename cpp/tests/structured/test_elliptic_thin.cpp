@@ -2,11 +2,12 @@
 
 #include <algorithm>
 
-#include "meshloom/structured/airfoil.hpp"
+#include "meshloom/airfoil/section.hpp"
 #include "meshloom/structured/elliptic.hpp"
 #include "meshloom/structured/hyperbolic.hpp"
 #include "meshloom/structured/stretching.hpp"
 
+using namespace meshloom::airfoil;
 using namespace meshloom::structured;
 
 namespace {

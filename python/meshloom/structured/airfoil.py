@@ -19,9 +19,9 @@ import numpy as np
 
 from .._arrays import integer_at_least, positive_number, real_array
 from .._core import InputError
-from .._core import structured as _s
+from .._core import airfoil as _airfoil
 
-NacaSection = _s.NacaSection
+NacaSection = _airfoil.NacaSection
 
 __all__ = ["Airfoil", "NacaSection", "airfoil_from_points", "naca", "read_airfoil", "redistribute",
            "usual_te_spacing", "first_cell_height"]
@@ -122,7 +122,7 @@ def airfoil_from_points(points, name: str = "", *, max_te_gap: float = MAX_TE_GA
     is a blunt TE, a larger one an open contour. InputError for fewer than 5 points, NaN, duplicate
     consecutive points, self-intersection and open contours, naming the points involved."""
     p = real_array(points, "airfoil contour", ndim=2, last=(2,))
-    return _from_core(_s.make_airfoil(p, float(max_te_gap), float(sharp_tolerance), str(name)))
+    return _from_core(_airfoil.make_airfoil(p, float(max_te_gap), float(sharp_tolerance), str(name)))
 
 
 def usual_te_spacing(n: int) -> float:
@@ -190,8 +190,8 @@ def redistribute(airfoil, n: int, le_spacing: float, te_spacing: float, n_base: 
         points = real_array(airfoil, "airfoil contour", ndim=2, last=(2,))
         name, rev, notes = "", False, []
         gap = MAX_TE_GAP if max_te_gap is None else float(max_te_gap)
-    d = _s.redistribute_airfoil(points, n, le_spacing, te_spacing, n_base, gap, float(sharp_tolerance), te_growth,
-                                te_blend_spacing)
+    d = _airfoil.redistribute_airfoil(points, n, le_spacing, te_spacing, n_base, gap, float(sharp_tolerance),
+                                      te_growth, te_blend_spacing)
     return _from_core(d, name=name, reversed_=rev, notes=notes)
 
 
@@ -211,7 +211,8 @@ def naca(code: str, n: int = 201, sharp_te: bool = True, le_spacing: float | Non
     le_spacing = 0.4 / (n - 1) if le_spacing is None else le_spacing
     te_spacing = 1.0 / (n - 1) if te_spacing is None else te_spacing
     section = NacaSection(code)
-    raw = _s.make_airfoil(section.contour(_NACA_SAMPLES, bool(sharp_te)), MAX_TE_GAP, SHARP_TOLERANCE, section.name)
+    raw = _airfoil.make_airfoil(section.contour(_NACA_SAMPLES, bool(sharp_te)), MAX_TE_GAP, SHARP_TOLERANCE,
+                                section.name)
     return redistribute(_from_core(raw), n, le_spacing, te_spacing, n_base)
 
 

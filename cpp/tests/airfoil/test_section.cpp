@@ -4,10 +4,11 @@
 #include <cmath>
 #include <functional>
 
+#include "meshloom/airfoil/section.hpp"
 #include "meshloom/errors.hpp"
-#include "meshloom/structured/airfoil.hpp"
 
 using namespace meshloom;
+using namespace meshloom::airfoil;
 using namespace meshloom::structured;
 
 namespace {

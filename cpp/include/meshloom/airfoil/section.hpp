@@ -15,11 +15,11 @@
 
 #include "meshloom/structured/grid.hpp"
 
-namespace meshloom::structured {
+namespace meshloom::airfoil {
 
 struct Airfoil {
-  Points points;               // 2-D, Selig order; sharp TE: points[0] == points[count - 1]
-  Points base;                 // blunt TE after redistribute(): lower TE -> upper TE, both corners
+  structured::Points points;   // 2-D, Selig order; sharp TE: points[0] == points[count - 1]
+  structured::Points base;     // blunt TE after redistribute(): lower TE -> upper TE, both corners
                                // included; empty otherwise
   double chord = 0;            // |LE - TE midpoint|, in the units of the points
   bool sharp_te = true;
@@ -42,7 +42,7 @@ struct AirfoilOptions {
 // for: fewer than 5 points, not 2-D, NaN/inf, duplicate consecutive points, a contour that turns
 // straight back on itself, self-intersection, zero enclosed area, and a TE gap beyond
 // options.max_te_gap. A clockwise contour is reversed (reversed = true, and a note says so).
-Airfoil make_airfoil(Points contour, const AirfoilOptions& options = {}, std::string name = "");
+Airfoil make_airfoil(structured::Points contour, const AirfoilOptions& options = {}, std::string name = "");
 
 // Distance between the two trailing-edge points (0 for a sharp TE).
 double te_gap(const Airfoil& airfoil);
@@ -56,7 +56,7 @@ double te_gap(const Airfoil& airfoil);
 // about gap / te_spacing + 1 points, at least 3. InputError for spacings that cannot be met.
 // te_growth > 1 grades each surface from its TE point: the spacing starts at te_spacing and grows
 // geometrically by at most te_growth per point until it reaches te_blend_spacing (chords), then
-// runs on as the two-sided tanh to le_spacing (ramped_tanh in stretching.hpp); for a blunt TE whose
+// runs on as the two-sided tanh to le_spacing (ramped_tanh in structured/stretching.hpp); for a blunt TE whose
 // corner spacing must be a first cell far below the surface spacing. te_growth = 0: no ramp.
 Airfoil redistribute(const Airfoil& airfoil, std::size_t n, double le_spacing, double te_spacing,
                      std::size_t n_base = 0, double te_growth = 0, double te_blend_spacing = 0);
@@ -80,7 +80,7 @@ public:
   std::array<double, 2> camber(double x) const;
   // The analytic contour in Selig order, thickness applied normal to the camber line, at cosine-
   // spaced chord stations (points_per_side on each surface, the LE shared): chord 1, LE at (0, 0).
-  Points contour(std::size_t points_per_side, bool sharp_te) const;
+  structured::Points contour(std::size_t points_per_side, bool sharp_te) const;
 
 private:
   std::string name_;
@@ -94,4 +94,4 @@ private:
 // NacaSection(code).contour(points_per_side, sharp_te) checked by make_airfoil.
 Airfoil naca(const std::string& code, std::size_t points_per_side = 1001, bool sharp_te = true);
 
-}  // namespace meshloom::structured
+}  // namespace meshloom::airfoil

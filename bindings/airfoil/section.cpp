@@ -1,11 +1,11 @@
 #include "convert.hpp"
 #include "meshloom/errors.hpp"
-#include "meshloom/structured/airfoil.hpp"
+#include "meshloom/airfoil/section.hpp"
 
 namespace meshloom::bindings {
 namespace {
 
-py::dict airfoil_dict(structured::Airfoil&& a) {
+py::dict airfoil_dict(airfoil::Airfoil&& a) {
   py::dict out;
   out["points"] = to_numpy(std::move(a.points));
   out["base"] = a.base.count ? py::object(to_numpy(std::move(a.base))) : py::object(py::none());
@@ -20,8 +20,8 @@ py::dict airfoil_dict(structured::Airfoil&& a) {
   return out;
 }
 
-structured::AirfoilOptions options(double max_te_gap, double sharp_tolerance) {
-  structured::AirfoilOptions o;
+airfoil::AirfoilOptions options(double max_te_gap, double sharp_tolerance) {
+  airfoil::AirfoilOptions o;
   o.max_te_gap = max_te_gap;
   o.sharp_tolerance = sharp_tolerance;
   return o;
@@ -33,14 +33,14 @@ constexpr const char* kAirfoilDict =
 
 }  // namespace
 
-void bind_airfoil(py::module_& m) {
-  using structured::NacaSection;
+void bind_airfoil_section(py::module_& m) {
+  using airfoil::NacaSection;
   m.def("make_airfoil", [](const py::handle& points, double max_te_gap, double sharp_tolerance, std::string name) {
     auto p = to_points(points, "airfoil contour");
-    structured::Airfoil a;
+    airfoil::Airfoil a;
     {
       py::gil_scoped_release release;
-      a = structured::make_airfoil(std::move(p), options(max_te_gap, sharp_tolerance), std::move(name));
+      a = airfoil::make_airfoil(std::move(p), options(max_te_gap, sharp_tolerance), std::move(name));
     }
     return airfoil_dict(std::move(a));
   }, py::arg("points"), py::arg("max_te_gap"), py::arg("sharp_tolerance"), py::arg("name"),
@@ -49,10 +49,10 @@ void bind_airfoil(py::module_& m) {
                                    std::size_t n_base, double max_te_gap, double sharp_tolerance, double te_growth,
                                    double te_blend_spacing) {
     auto p = to_points(points, "airfoil contour");
-    structured::Airfoil a;
+    airfoil::Airfoil a;
     {
       py::gil_scoped_release release;
-      a = structured::redistribute(structured::make_airfoil(std::move(p), options(max_te_gap, sharp_tolerance)),
+      a = airfoil::redistribute(airfoil::make_airfoil(std::move(p), options(max_te_gap, sharp_tolerance)),
                                    n, le_spacing, te_spacing, n_base, te_growth, te_blend_spacing);
     }
     return airfoil_dict(std::move(a));

@@ -1,4 +1,4 @@
-#include "meshloom/structured/airfoil.hpp"
+#include "meshloom/airfoil/section.hpp"
 
 #include <algorithm>
 #include <cctype>
@@ -11,7 +11,16 @@
 #include "meshloom/structured/curve.hpp"
 #include "meshloom/structured/stretching.hpp"
 
-namespace meshloom::structured {
+namespace meshloom::airfoil {
+
+using structured::CubicSpline;
+using structured::distance;
+using structured::normalized_arc_length;
+using structured::Points;
+using structured::ramped_tanh;
+using structured::tanh_two_sided;
+using structured::validate;
+
 namespace {
 
 using internal::fmt;
@@ -396,4 +405,4 @@ Airfoil naca(const std::string& code, std::size_t points_per_side, bool sharp_te
   return make_airfoil(section.contour(points_per_side, sharp_te), AirfoilOptions{}, section.name());
 }
 
-}  // namespace meshloom::structured
+}  // namespace meshloom::airfoil
