@@ -39,7 +39,7 @@ def call(impl: str, vol: np.ndarray):
     if impl == "meshloom-mt":
         return lambda: _core.image.marching_tetrahedra(vol, list(SPACING), [0, 0, 0], [1, 0, 0, 0, 1, 0, 0, 0, 1], 0.0, None)
     if impl == "vtk-flying-edges":
-        return lambda: _core.backends.contour_volume(vol, [SPACING[2], SPACING[1], SPACING[0]], [0, 0, 0], 0.0)
+        return lambda: _core.image.contour_volume(vol, [SPACING[2], SPACING[1], SPACING[0]], [0, 0, 0], 0.0)
     from skimage.measure import marching_cubes
 
     return lambda: marching_cubes(vol, 0.0, spacing=(SPACING[2], SPACING[1], SPACING[0]))

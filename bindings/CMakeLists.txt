@@ -5,7 +5,6 @@ find_package(pybind11 2.10 CONFIG REQUIRED)
 pybind11_add_module(_core MODULE
   module.cpp
   convert.cpp
-  backends.cpp
   structured/stretching.cpp
   structured/curves.cpp
   structured/tfi.cpp
@@ -18,11 +17,14 @@ pybind11_add_module(_core MODULE
   image/boundary_points.cpp
   image/loop_removal.cpp
   image/fuzzy_connectedness.cpp
+  image/contour_volume.cpp
   structured/quality.cpp
   structured/successive_layers.cpp
   structured/elliptic.cpp
   structured/elliptic_3d.cpp
   airfoil/section.cpp
+  surface/delaunay_2d.cpp
+  volume/tetrahedralize_box.cpp
   io/cgns.cpp
 )
 target_include_directories(_core PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})

@@ -6,6 +6,8 @@
 #include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>
 
+#include <array>
+#include <cstddef>
 #include <string>
 #include <vector>
 
@@ -46,6 +48,16 @@ py::array_t<double> to_numpy(structured::Grid2&& grid);
 py::array_t<double> to_numpy(structured::Grid3&& grid);
 py::array_t<double> to_numpy(structured::Points&& points);
 py::array_t<double> to_numpy(std::vector<double>&& values);
+
+// Rows of N numbers (points, triangles, tetrahedra) as an (n, N) array (copied).
+template <std::size_t N, class T>
+py::array_t<T> rows_to_numpy(const std::vector<std::array<T, N>>& rows) {
+  py::array_t<T> out({py::ssize_t(rows.size()), py::ssize_t(N)});
+  auto view = out.template mutable_unchecked<2>();
+  for (std::size_t r = 0; r < rows.size(); ++r)
+    for (std::size_t c = 0; c < N; ++c) view(py::ssize_t(r), py::ssize_t(c)) = rows[r][c];
+  return out;
+}
 
 // A C++ progress callback that re-acquires the GIL, lets Ctrl-C through (KeyboardInterrupt stops
 // the computation) and forwards to `callback` (a callable (fraction, stage) or None).

@@ -6,7 +6,6 @@
 namespace py = pybind11;
 
 namespace meshloom::bindings {
-void bind_backends(py::module_& m);
 void bind_stretching(py::module_& m);
 void bind_curves(py::module_& m);
 void bind_tfi(py::module_& m);
@@ -23,6 +22,9 @@ void bind_airfoil_section(py::module_& m);
 void bind_successive_layers(py::module_& m);
 void bind_elliptic(py::module_& m);
 void bind_elliptic_3d(py::module_& m);
+void bind_image_contour_volume(py::module_& m);
+void bind_surface_delaunay_2d(py::module_& m);
+void bind_volume_tetrahedralize_box(py::module_& m);
 void bind_cgns(py::module_& m);
 }  // namespace meshloom::bindings
 
@@ -40,8 +42,6 @@ PYBIND11_MODULE(_core, m) {
     }
   });
 
-  auto backends = m.def_submodule("backends", "Small calls into CGAL, TetGen and VTK that prove the build links them");
-  meshloom::bindings::bind_backends(backends);
   auto structured = m.def_submodule("structured", "Structured grid algorithms");
   meshloom::bindings::bind_stretching(structured);
   meshloom::bindings::bind_curves(structured);
@@ -49,18 +49,23 @@ PYBIND11_MODULE(_core, m) {
   meshloom::bindings::bind_domain_vertex(structured);
   meshloom::bindings::bind_hyperbolic(structured);
   meshloom::bindings::bind_hyperbolic_3d(structured);
-  auto image = m.def_submodule("image", "Image-to-surface algorithms");
-  meshloom::bindings::bind_marching_tetrahedra(image);
-  meshloom::bindings::bind_region_growing(image);
-  meshloom::bindings::bind_boundary_points(image);
-  meshloom::bindings::bind_loop_removal(image);
-  meshloom::bindings::bind_fuzzy_connectedness(image);
   meshloom::bindings::bind_quality(structured);
   meshloom::bindings::bind_successive_layers(structured);
   meshloom::bindings::bind_elliptic(structured);
   meshloom::bindings::bind_elliptic_3d(structured);
   auto airfoil = m.def_submodule("airfoil", "Airfoil sections: NACA 4- and 5-digit sections, contour checks and point redistribution");
   meshloom::bindings::bind_airfoil_section(airfoil);
+  auto image = m.def_submodule("image", "Image-to-surface algorithms");
+  meshloom::bindings::bind_marching_tetrahedra(image);
+  meshloom::bindings::bind_region_growing(image);
+  meshloom::bindings::bind_boundary_points(image);
+  meshloom::bindings::bind_loop_removal(image);
+  meshloom::bindings::bind_fuzzy_connectedness(image);
+  meshloom::bindings::bind_image_contour_volume(image);
+  auto surface = m.def_submodule("surface", "Triangle-surface algorithms");
+  meshloom::bindings::bind_surface_delaunay_2d(surface);
+  auto volume = m.def_submodule("volume", "Volume-mesh algorithms");
+  meshloom::bindings::bind_volume_tetrahedralize_box(volume);
   auto io = m.def_submodule("io", "Grid file formats that need a C++ library (CGNS)");
   meshloom::bindings::bind_cgns(io);
 }

@@ -1,5 +1,7 @@
-# libmeshloom: the algorithms. Public headers (include/meshloom) expose only the library's own
-# types; CGAL, VTK, TetGen and CGNS stay private to src/backends.
+# libmeshloom: the algorithms, one folder per area (include/meshloom/<area>/, src/<area>/). Public
+# headers expose only the library's own types; CGAL, VTK, TetGen and CGNS stay private to the source
+# files that wrap them (image/contour_volume.cpp, surface/delaunay_2d.cpp,
+# volume/tetrahedralize_box.cpp, io/cgns.cpp).
 # Installed CMake package: find_package(meshloom CONFIG REQUIRED) + meshloom::meshloom.
 # Where the Python wheel is built, headers and library go into the package folder so that the module
 # finds the library beside it (RPATH $ORIGIN) and solver teams can point CMAKE_PREFIX_PATH there.
@@ -15,10 +17,6 @@ endif()
 add_library(meshloom SHARED
   src/errors.cpp
   src/progress.cpp
-  src/backends/cgal_delaunay.cpp
-  src/backends/tetgen_box.cpp
-  src/backends/vtk_contour.cpp
-  src/backends/cgns_file.cpp
   src/structured/grid.cpp
   src/structured/stretching.cpp
   src/structured/curve.cpp
@@ -36,6 +34,7 @@ add_library(meshloom SHARED
   src/image/skeleton.cpp
   src/image/loop_removal.cpp
   src/image/fuzzy_connectedness.cpp
+  src/image/contour_volume.cpp
   src/structured/elliptic.cpp
   src/structured/elliptic_3d.cpp
   src/structured/thomas_middlecoff_3d.cpp
@@ -44,6 +43,9 @@ add_library(meshloom SHARED
   src/structured/line_multigrid.cpp
   src/structured/nested_dissection.cpp
   src/airfoil/section.cpp
+  src/surface/delaunay_2d.cpp
+  src/volume/tetrahedralize_box.cpp
+  src/io/cgns.cpp
 )
 add_library(meshloom::meshloom ALIAS meshloom)
 set_target_properties(meshloom PROPERTIES

@@ -4,7 +4,6 @@ include(GoogleTest)
 # One test file per algorithm, in the folder of its area: <area>/test_<algorithm>.cpp. Helpers that
 # several tests share are in support/.
 add_executable(meshloom_tests
-  test_backends.cpp
   structured/test_stretching.cpp
   structured/test_curve.cpp
   structured/test_tfi.cpp
@@ -31,6 +30,9 @@ add_executable(meshloom_tests
   image/test_skeleton.cpp
   image/test_loop_removal.cpp
   image/test_fuzzy_connectedness.cpp
+  image/test_contour_volume.cpp
+  surface/test_delaunay_2d.cpp
+  volume/test_tetrahedralize_box.cpp
   io/test_cgns.cpp
 )
 target_include_directories(meshloom_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})

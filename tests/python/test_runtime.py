@@ -36,7 +36,7 @@ def test_debian_vtk_core_and_pypi_vtk_in_one_process():
     n = 24
     x = np.linspace(-1, 1, n)
     f = np.sqrt(x[:, None, None] ** 2 + x[None, :, None] ** 2 + x[None, None, :] ** 2) - 0.6
-    points, triangles = _core.backends.contour_volume(f, [x[1] - x[0]] * 3, [-1.0] * 3, 0.0)
+    points, triangles = _core.image.contour_volume(f, [x[1] - x[0]] * 3, [-1.0] * 3, 0.0)
     assert len(triangles) > 100 and np.allclose(np.linalg.norm(points, axis=1), 0.6, atol=0.03)
     # The wheel's VTK works beside the Debian VTK the core links; only numpy crosses between them.
     array = vtk.vtkDoubleArray()
@@ -46,12 +46,12 @@ def test_debian_vtk_core_and_pypi_vtk_in_one_process():
 
 
 def test_backends_are_reachable_from_python():
-    tris = _core.backends.delaunay_2d(np.array([[0, 0], [1, 0], [0, 1], [1, 1], [0.5, 0.4]], float))
+    tris = _core.surface.delaunay_2d(np.array([[0, 0], [1, 0], [0, 1], [1, 1], [0.5, 0.4]], float))
     assert tris.shape == (4, 3)
-    pts, tets = _core.backends.tetrahedralize_box([0, 0, 0], [1, 1, 1], 0.05)
+    pts, tets = _core.volume.tetrahedralize_box([0, 0, 0], [1, 1, 1], 0.05)
     assert tets.shape[1] == 4 and len(tets) >= 20
     with pytest.raises(meshloom.InputError, match="duplicates"):
-        _core.backends.delaunay_2d(np.array([[0, 0], [1, 0], [0, 1], [1, 0]], float))
+        _core.surface.delaunay_2d(np.array([[0, 0], [1, 0], [0, 1], [1, 0]], float))
 
 
 def test_readme_python_examples_run(tmp_path, monkeypatch):

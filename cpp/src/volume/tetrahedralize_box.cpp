@@ -3,10 +3,10 @@
 #include <sstream>
 #include <string>
 
-#include "meshloom/backends/tetrahedralize.hpp"
 #include "meshloom/errors.hpp"
+#include "meshloom/volume/tetrahedralize_box.hpp"
 
-namespace meshloom::backends {
+namespace meshloom::volume {
 
 TetMesh tetrahedralize_box(const std::array<double, 3>& lo, const std::array<double, 3>& hi,
                            double max_volume) {
@@ -62,4 +62,4 @@ TetMesh tetrahedralize_box(const std::array<double, 3>& lo, const std::array<dou
   return mesh;
 }
 
-}  // namespace meshloom::backends
+}  // namespace meshloom::volume

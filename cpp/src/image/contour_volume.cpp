@@ -9,10 +9,10 @@
 
 #include <string>
 
-#include "meshloom/backends/contour.hpp"
 #include "meshloom/errors.hpp"
+#include "meshloom/image/contour_volume.hpp"
 
-namespace meshloom::backends {
+namespace meshloom::image {
 
 TriangleSurface contour_volume(const double* values, const std::array<std::size_t, 3>& dims,
                                const std::array<double, 3>& spacing,
@@ -62,4 +62,4 @@ TriangleSurface contour_volume(const double* values, const std::array<std::size_
   return surface;
 }
 
-}  // namespace meshloom::backends
+}  // namespace meshloom::image

@@ -4,11 +4,11 @@
 
 #include "meshloom/mesh_types.hpp"
 
-namespace meshloom::backends {
+namespace meshloom::volume {
 
 // Tetrahedra filling the box [lo, hi] with every tetrahedron's volume below max_volume.
 // Throws InputError for an empty box or a non-positive volume bound, MeshingError if TetGen fails.
 TetMesh tetrahedralize_box(const std::array<double, 3>& lo, const std::array<double, 3>& hi,
                            double max_volume);
 
-}  // namespace meshloom::backends
+}  // namespace meshloom::volume

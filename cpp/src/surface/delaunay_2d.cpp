@@ -1,4 +1,4 @@
-#include "meshloom/backends/delaunay.hpp"
+#include "meshloom/surface/delaunay_2d.hpp"
 
 #include <CGAL/Delaunay_triangulation_2.h>
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
@@ -9,7 +9,7 @@
 
 #include "meshloom/errors.hpp"
 
-namespace meshloom::backends {
+namespace meshloom::surface {
 namespace {
 using Kernel = CGAL::Exact_predicates_inexact_constructions_kernel;
 using VertexBase = CGAL::Triangulation_vertex_base_with_info_2<std::int64_t, Kernel>;
@@ -35,4 +35,4 @@ std::vector<std::array<std::int64_t, 3>> delaunay_2d(const std::vector<std::arra
   return triangles;
 }
 
-}  // namespace meshloom::backends
+}  // namespace meshloom::surface
