@@ -1,4 +1,5 @@
-# meshloom._core: conversion between numpy and the C++ library, nothing else.
+# meshloom._core: conversion between numpy and the C++ library, nothing else. One folder per area,
+# one file per algorithm (the same stem as its header in cpp/include/meshloom/<area>/).
 find_package(Python 3.9 REQUIRED COMPONENTS Interpreter Development.Module)
 find_package(pybind11 2.10 CONFIG REQUIRED)
 
@@ -6,23 +7,25 @@ pybind11_add_module(_core MODULE
   module.cpp
   convert.cpp
   structured/stretching.cpp
-  structured/curves.cpp
+  structured/curve.cpp
   structured/tfi.cpp
   structured/domain_vertex.cpp
   structured/hyperbolic.cpp
   structured/hyperbolic_3d.cpp
-  image/voxels.cpp
-  image/marching_tetrahedra.cpp
-  image/region_growing.cpp
-  image/boundary_points.cpp
-  image/loop_removal.cpp
-  image/fuzzy_connectedness.cpp
-  image/contour_volume.cpp
   structured/quality.cpp
   structured/successive_layers.cpp
   structured/elliptic.cpp
   structured/elliptic_3d.cpp
   airfoil/section.cpp
+  image/voxels.cpp
+  image/marching_tetrahedra.cpp
+  image/region_growing.cpp
+  image/boundary_points.cpp
+  image/skeleton.cpp
+  image/topology.cpp
+  image/loop_removal.cpp
+  image/fuzzy_connectedness.cpp
+  image/contour_volume.cpp
   surface/delaunay_2d.cpp
   volume/tetrahedralize_box.cpp
   io/cgns.cpp

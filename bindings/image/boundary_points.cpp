@@ -8,7 +8,7 @@
 
 namespace meshloom::bindings {
 
-void bind_boundary_points(py::module_& m) {
+void bind_image_boundary_points(py::module_& m) {
   using Float = py::array_t<float, py::array::c_style | py::array::forcecast>;
   m.def("boundary_points", [](const py::array& gi, const py::array& gj, const py::array& gk,
                               std::array<double, 3> spacing, std::array<double, 3> origin,

@@ -19,7 +19,7 @@ std::vector<float> connect(const py::array& values, const image::VoxelGeometry& 
 
 }  // namespace
 
-void bind_fuzzy_connectedness(py::module_& m) {
+void bind_image_fuzzy_connectedness(py::module_& m) {
   m.def("fuzzy_connectedness", [](const py::array& values, const py::array& seeds, double mean, double sigma,
                                   double homogeneity_sigma, int side, double floor, py::object progress) {
     image::VoxelGeometry g;

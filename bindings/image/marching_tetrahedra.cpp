@@ -17,7 +17,7 @@ TriangleSurface contour(const py::array& values, const image::VoxelGeometry& g, 
 
 }  // namespace
 
-void bind_marching_tetrahedra(py::module_& m) {
+void bind_image_marching_tetrahedra(py::module_& m) {
   m.def("marching_tetrahedra", [](const py::array& values, std::array<double, 3> spacing, std::array<double, 3> origin,
                                   std::array<double, 9> direction, double iso, py::object progress) {
     if (values.ndim() != 3) throw InputError("the volume must be a 3-D array indexed [k, j, i], got " + shape_text(values));

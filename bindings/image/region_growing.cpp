@@ -20,7 +20,7 @@ std::vector<std::uint8_t> grow(const py::array& values, const image::VoxelGeomet
 
 }  // namespace
 
-void bind_region_growing(py::module_& m) {
+void bind_image_region_growing(py::module_& m) {
   m.def("connected_threshold", [](const py::array& values, std::array<double, 3> spacing, const py::array& seeds,
                                   double lower, double upper, py::object progress) {
     image::VoxelGeometry g;

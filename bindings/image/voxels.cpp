@@ -25,4 +25,12 @@ std::vector<image::VoxelIndex> voxel_indices(const py::array& points, const std:
   return out;
 }
 
+std::vector<std::uint8_t> mask_bytes(const py::array& mask, image::VoxelIndex& size) {
+  if (mask.ndim() != 3) throw InputError("the mask must be a 3-D array indexed [k, j, i], got " + shape_text(mask));
+  auto a = py::array_t<std::uint8_t, py::array::c_style | py::array::forcecast>::ensure(mask);
+  if (!a) throw InputError("the mask must be a uint8 array");
+  size = {std::size_t(mask.shape(2)), std::size_t(mask.shape(1)), std::size_t(mask.shape(0))};
+  return std::vector<std::uint8_t>(a.data(), a.data() + a.size());
+}
+
 }  // namespace meshloom::bindings

@@ -17,6 +17,10 @@ image::VoxelIndex volume_size(const py::array& values);
 // negative index (outside the volume, rather than wrapped around).
 std::vector<image::VoxelIndex> voxel_indices(const py::array& points, const std::string& what);
 
+// A [k, j, i] uint8 array's bytes (copied: the algorithms work on their own copy anyway) and its size
+// (i, j, k); InputError for another dimension or dtype.
+std::vector<std::uint8_t> mask_bytes(const py::array& mask, image::VoxelIndex& size);
+
 // Voxel values handed to numpy without a copy, as a [k, j, i] array of size n (i, j, k).
 template <class T>
 py::array_t<T> adopt_volume(std::vector<T>&& values, const image::VoxelIndex& n) {

@@ -154,7 +154,7 @@ py::dict to_dict(io::CgnsGrid&& g) {
 
 }  // namespace
 
-void bind_cgns(py::module_& m) {
+void bind_io_cgns(py::module_& m) {
   m.def("write_cgns", [](const std::string& path, int cell_dim, int phys_dim, const py::list& zones,
                          const py::list& connections, const py::list& boundaries) {
     auto grid = to_grid(cell_dim, phys_dim, zones, connections, boundaries);

@@ -3,7 +3,7 @@
 
 namespace meshloom::bindings {
 
-void bind_domain_vertex(py::module_& m) {
+void bind_structured_domain_vertex(py::module_& m) {
   m.def("domain_vertex_2d", [](const py::handle& vertices, const py::handle& xi, const py::handle& eta) {
     auto v = to_points(vertices, "vertices");
     auto x = to_vector(xi, "xi"), e = to_vector(eta, "eta");

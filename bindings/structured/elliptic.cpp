@@ -6,7 +6,7 @@
 
 namespace meshloom::bindings {
 
-void bind_elliptic(py::module_& m) {
+void bind_structured_elliptic(py::module_& m) {
   m.def("elliptic_2d", [](const py::handle& initial, bool periodic_i, std::size_t wake_points, bool wall_control,
                           double first_cell, bool periodic_cut, bool interior_control, int smoothing_passes, double tolerance,
                           int max_iterations, py::object progress, const std::string& wall_mode, double wall_decay,

@@ -16,7 +16,7 @@ structured::Elliptic3dWallMode wall_mode_named(const std::string& name) {
 }
 }  // namespace
 
-void bind_elliptic_3d(py::module_& m) {
+void bind_structured_elliptic_3d(py::module_& m) {
   m.def("elliptic_3d", [](const py::handle& initial, std::array<bool, 3> periodic, bool interior_control,
                           int smoothing_passes, double tolerance, int max_iterations, py::object progress,
                           const std::vector<int>& walls, double wall_decay, double first_cell,

@@ -14,7 +14,7 @@ structured::MarchEnd march_end(const std::string& name) {
 
 }  // namespace
 
-void bind_hyperbolic(py::module_& m) {
+void bind_structured_hyperbolic(py::module_& m) {
   m.def("hyperbolic_2d", [](const py::handle& curve, const py::handle& distances, bool periodic,
                             const std::string& start, const std::string& end, double dissipation,
                             int area_smoothing, py::object progress) {

@@ -17,7 +17,7 @@ structured::PatchEdge patch_edge(const std::string& name) {
 
 }  // namespace
 
-void bind_hyperbolic_3d(py::module_& m) {
+void bind_structured_hyperbolic_3d(py::module_& m) {
   m.def("hyperbolic_3d", [](const py::handle& surface, const py::handle& distances, bool periodic_i,
                             bool periodic_j, const std::string& i_min, const std::string& i_max,
                             const std::string& j_min, const std::string& j_max, double dissipation,

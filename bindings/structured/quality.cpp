@@ -24,7 +24,7 @@ py::dict summary_dict(const structured::QualitySummary& s) {
 
 }  // namespace
 
-void bind_quality(py::module_& m) {
+void bind_structured_quality(py::module_& m) {
   m.def("grid_quality", [](const py::handle& points, py::object progress) {
     auto a = as_double_array(points, "grid points");
     auto callback = python_progress(progress);

@@ -3,7 +3,7 @@
 
 namespace meshloom::bindings {
 
-void bind_stretching(py::module_& m) {
+void bind_structured_stretching(py::module_& m) {
   m.def("uniform", [](std::size_t n) { return to_numpy(structured::uniform(n)); }, py::arg("n"));
   m.def("exponential", [](double L, std::size_t N, double s) { return to_numpy(structured::exponential(L, N, s)); },
         py::arg("L"), py::arg("N"), py::arg("s"));

@@ -4,7 +4,7 @@
 
 namespace meshloom::bindings {
 
-void bind_successive_layers(py::module_& m) {
+void bind_structured_successive_layers(py::module_& m) {
   m.def("successive_layers", [](const py::handle& curve, double L, std::size_t N, double s, double epsilon,
                                 std::size_t damping, py::object closed, double corner_angle, double corner_factor,
                                 std::size_t corner_width, py::object progress) {

@@ -22,7 +22,7 @@ structured::TfiOrder order(const std::string& name) {
 
 }  // namespace
 
-void bind_tfi(py::module_& m) {
+void bind_structured_tfi(py::module_& m) {
   m.def("tfi_2d", [](const py::handle& bottom, const py::handle& right, const py::handle& top,
                      const py::handle& left, const std::string& param, const std::string& ord,
                      std::array<double, 4> spacing, py::object progress) {

@@ -3,7 +3,7 @@
 
 namespace meshloom::bindings {
 
-void bind_curves(py::module_& m) {
+void bind_structured_curve(py::module_& m) {
   using structured::Curve;
   py::class_<Curve>(m, "Curve", "A curve in 2-D or 3-D parametrized by arc-length fraction s in [0, 1].")
       .def_property_readonly("dim", &Curve::dim, "Number of coordinates per point (2 or 3).")
