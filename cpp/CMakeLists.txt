@@ -26,6 +26,18 @@ add_library(meshloom SHARED
   src/structured/hyperbolic_3d.cpp
   src/structured/quality.cpp
   src/structured/successive_layers.cpp
+  src/structured/elliptic/setup.cpp
+  src/structured/elliptic/boundary_conditions.cpp
+  src/structured/elliptic/wall_control.cpp
+  src/structured/elliptic/linear_solve.cpp
+  src/structured/elliptic/driver.cpp
+  src/structured/elliptic/line_multigrid.cpp
+  src/structured/elliptic/nested_dissection.cpp
+  src/structured/elliptic_3d.cpp
+  src/structured/thomas_middlecoff_3d.cpp
+  src/structured/face_surface.cpp
+  src/structured/edge_curve.cpp
+  src/airfoil/section.cpp
   src/image/marching_tetrahedra.cpp
   src/image/region_growing.cpp
   src/image/boundary_points.cpp
@@ -35,14 +47,6 @@ add_library(meshloom SHARED
   src/image/loop_removal.cpp
   src/image/fuzzy_connectedness.cpp
   src/image/contour_volume.cpp
-  src/structured/elliptic.cpp
-  src/structured/elliptic_3d.cpp
-  src/structured/thomas_middlecoff_3d.cpp
-  src/structured/face_surface.cpp
-  src/structured/edge_curve.cpp
-  src/structured/line_multigrid.cpp
-  src/structured/nested_dissection.cpp
-  src/airfoil/section.cpp
   src/surface/delaunay_2d.cpp
   src/volume/tetrahedralize_box.cpp
   src/io/cgns.cpp

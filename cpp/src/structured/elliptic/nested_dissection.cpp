@@ -1,4 +1,4 @@
-#include "structured/nested_dissection.hpp"
+#include "structured/elliptic/nested_dissection.hpp"
 
 #include <algorithm>
 #include <utility>

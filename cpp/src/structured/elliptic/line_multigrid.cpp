@@ -1,4 +1,4 @@
-#include "structured/line_multigrid.hpp"
+#include "structured/elliptic/line_multigrid.hpp"
 
 #include <algorithm>
 #include <cmath>
