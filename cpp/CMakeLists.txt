@@ -33,8 +33,12 @@ add_library(meshloom SHARED
   src/structured/elliptic/driver.cpp
   src/structured/elliptic/line_multigrid.cpp
   src/structured/elliptic/nested_dissection.cpp
-  src/structured/elliptic_3d.cpp
-  src/structured/thomas_middlecoff_3d.cpp
+  src/structured/elliptic_3d/setup.cpp
+  src/structured/elliptic_3d/boundary_conditions.cpp
+  src/structured/elliptic_3d/wall_control.cpp
+  src/structured/elliptic_3d/linear_solve.cpp
+  src/structured/elliptic_3d/driver.cpp
+  src/structured/elliptic_3d/thomas_middlecoff.cpp
   src/structured/face_surface.cpp
   src/structured/edge_curve.cpp
   src/airfoil/section.cpp

@@ -10,8 +10,8 @@
 //    direction (P in eta and zeta...), so the grid keeps the initial point distributions while
 //    its kinks are smoothed. Or Thomas-Middlecoff (`interior_source`): P_d from the d-lines'
 //    point distributions on the boundary faces that contain them, blended across the block by
-//    transfinite interpolation (see src/structured/thomas_middlecoff_3d.hpp), so lines off a face
-//    keep its distribution. control none: P = Q = R = 0, plain Winslow.
+//    transfinite interpolation (see src/structured/elliptic_3d/thomas_middlecoff.hpp), so lines
+//    off a face keep its distribution. control none: P = Q = R = 0, plain Winslow.
 //  - Periodic directions: the first and last planes of that index are the same points (a
 //    cylinder's or an annulus' branch cut); the cut is solved through, so lines cross it smoothly.
 //  - Wall control on chosen boundary faces (Hilgenstock-White type, as in 2-D): three corrections

@@ -11,7 +11,7 @@
 #include <cstddef>
 #include <vector>
 
-namespace meshloom::internal {
+namespace meshloom::structured::internal {
 
 // p: points flat as (i * n1 + j) * n2 + k; periodic[d]: planes 0 and n_d - 1 coincide.
 // Returns (P, Q, R) at every point. InputError where a line has coincident points.
@@ -19,4 +19,4 @@ std::vector<std::array<double, 3>> thomas_middlecoff_3d(const std::vector<std::a
                                                         const std::array<std::size_t, 3>& n,
                                                         const std::array<bool, 3>& periodic);
 
-}  // namespace meshloom::internal
+}  // namespace meshloom::structured::internal

@@ -1,11 +1,11 @@
-#include "structured/thomas_middlecoff_3d.hpp"
+#include "structured/elliptic_3d/thomas_middlecoff.hpp"
 
 #include <cmath>
 #include <string>
 
 #include "meshloom/errors.hpp"
 
-namespace meshloom::internal {
+namespace meshloom::structured::internal {
 
 namespace {
 
@@ -122,4 +122,4 @@ std::vector<std::array<double, 3>> thomas_middlecoff_3d(const std::vector<std::a
   return ctl;
 }
 
-}  // namespace meshloom::internal
+}  // namespace meshloom::structured::internal

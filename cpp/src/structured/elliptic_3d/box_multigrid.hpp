@@ -17,7 +17,7 @@
 
 #include "meshloom/errors.hpp"
 
-namespace meshloom::internal {
+namespace meshloom::structured::internal {
 
 class BoxMultigrid {
 public:
@@ -186,4 +186,4 @@ private:
   }
 };
 
-}  // namespace meshloom::internal
+}  // namespace meshloom::structured::internal
