@@ -39,8 +39,8 @@ add_library(meshloom SHARED
   src/structured/elliptic_3d/linear_solve.cpp
   src/structured/elliptic_3d/driver.cpp
   src/structured/elliptic_3d/thomas_middlecoff.cpp
-  src/structured/face_surface.cpp
-  src/structured/edge_curve.cpp
+  src/structured/elliptic_3d/face_surface.cpp
+  src/structured/elliptic_3d/edge_curve.cpp
   src/airfoil/section.cpp
   src/image/marching_tetrahedra.cpp
   src/image/region_growing.cpp

@@ -2,7 +2,8 @@ find_package(GTest REQUIRED)
 include(GoogleTest)
 
 # One test file per algorithm, in the folder of its area: <area>/test_<algorithm>.cpp. Helpers that
-# several tests share are in support/.
+# several tests share are in support/. Private helpers of the library (cpp/src, e.g. the elliptic
+# solver's edge_curve and face_surface) are tested through the private include directory.
 add_executable(meshloom_tests
   structured/test_stretching.cpp
   structured/test_curve.cpp
@@ -22,6 +23,7 @@ add_executable(meshloom_tests
   structured/test_elliptic_3d_tm.cpp
   structured/test_elliptic_3d_mixed.cpp
   structured/test_edge_curve.cpp
+  structured/test_face_surface.cpp
   airfoil/test_section.cpp
   image/test_marching_tetrahedra.cpp
   image/test_region_growing.cpp
@@ -35,6 +37,6 @@ add_executable(meshloom_tests
   volume/test_tetrahedralize_box.cpp
   io/test_cgns.cpp
 )
-target_include_directories(meshloom_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_include_directories(meshloom_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/cpp/src)
 target_link_libraries(meshloom_tests PRIVATE meshloom::meshloom GTest::gtest_main)
 gtest_discover_tests(meshloom_tests DISCOVERY_TIMEOUT 60)

@@ -5,11 +5,11 @@
 #include <vector>
 
 #include "meshloom/errors.hpp"
-#include "meshloom/structured/edge_curve.hpp"
+#include "structured/elliptic_3d/edge_curve.hpp"
 #include "support/vec3.hpp"
 
 using namespace meshloom;
-using namespace meshloom::structured;
+using meshloom::structured::internal::EdgeCurve;
 
 namespace {
 using test::dot;

@@ -17,9 +17,9 @@
 #include <utility>
 #include <vector>
 
-#include "meshloom/structured/edge_curve.hpp"
 #include "meshloom/structured/elliptic_3d.hpp"
-#include "meshloom/structured/face_surface.hpp"
+#include "structured/elliptic_3d/edge_curve.hpp"
+#include "structured/elliptic_3d/face_surface.hpp"
 
 namespace meshloom::structured::internal::elliptic3d {
 

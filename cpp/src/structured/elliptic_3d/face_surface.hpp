@@ -3,12 +3,12 @@
 // coordinates (u, v): point (a, b) of the face sits at (u, v) = (a, b) and inside a quad the surface
 // is the bilinear map of its four corners. The 3-D elliptic solver's sliding faces keep their
 // points on their initial face this way (a planar face's quads are planar, so the points stay on
-// its plane to round-off; a curved face is followed to its chords' sag).
+// its plane to round-off; a curved face is followed to its chords' sag). Internal to the library.
 #include <array>
 #include <cstddef>
 #include <vector>
 
-namespace meshloom::structured {
+namespace meshloom::structured::internal {
 
 class FaceSurface {
  public:
@@ -42,4 +42,4 @@ class FaceSurface {
   double project_quad(long a, long b, const Vec3& q, double& s, double& t) const;
 };
 
-}  // namespace meshloom::structured
+}  // namespace meshloom::structured::internal

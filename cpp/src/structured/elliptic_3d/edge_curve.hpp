@@ -2,12 +2,13 @@
 // A block edge's points as a polyline in 3-D, parametrized by the continuous edge index t: point a
 // of the edge sits at t = a and between two points the curve is their chord. The 3-D elliptic
 // solver's sliding edges keep their points on their initial edge this way (a straight edge's
-// points stay on its line to round-off; a curved edge is followed to its chords' sag).
+// points stay on its line to round-off; a curved edge is followed to its chords' sag). Internal to
+// the library.
 #include <array>
 #include <cstddef>
 #include <vector>
 
-namespace meshloom::structured {
+namespace meshloom::structured::internal {
 
 class EdgeCurve {
  public:
@@ -34,4 +35,4 @@ class EdgeCurve {
   double project_chord(long a, const Vec3& q, double& s) const;
 };
 
-}  // namespace meshloom::structured
+}  // namespace meshloom::structured::internal

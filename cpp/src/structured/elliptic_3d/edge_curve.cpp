@@ -1,4 +1,4 @@
-#include "meshloom/structured/edge_curve.hpp"
+#include "structured/elliptic_3d/edge_curve.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -7,7 +7,7 @@
 
 #include "meshloom/errors.hpp"
 
-namespace meshloom::structured {
+namespace meshloom::structured::internal {
 
 EdgeCurve::EdgeCurve(std::vector<Vec3> points, bool periodic) : periodic_(periodic), p_(std::move(points)) {
   const std::size_t need = periodic_ ? 3 : 2;
@@ -76,4 +76,4 @@ EdgeCurve::Vec3 EdgeCurve::project(const Vec3& q, double& t, int window) const {
   return point(t);
 }
 
-}  // namespace meshloom::structured
+}  // namespace meshloom::structured::internal

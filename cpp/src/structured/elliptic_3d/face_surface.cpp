@@ -1,4 +1,4 @@
-#include "meshloom/structured/face_surface.hpp"
+#include "structured/elliptic_3d/face_surface.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -7,7 +7,7 @@
 
 #include "meshloom/errors.hpp"
 
-namespace meshloom::structured {
+namespace meshloom::structured::internal {
 namespace {
 
 using Vec3 = FaceSurface::Vec3;
@@ -186,4 +186,4 @@ Vec3 FaceSurface::project(const Vec3& q, double& u, double& v, int window) const
   return quad_of(at(a, b), at(a + 1, b), at(a, b + 1), at(a + 1, b + 1)).at(s, t);
 }
 
-}  // namespace meshloom::structured
+}  // namespace meshloom::structured::internal
