@@ -6,7 +6,7 @@
 #include <vector>
 
 #include "convert.hpp"
-#include "meshloom/image/region_growing.hpp"
+#include "meshloom/image/voxels.hpp"
 
 namespace meshloom::bindings {
 
@@ -16,6 +16,10 @@ image::VoxelIndex volume_size(const py::array& values);
 // Rows (i, j, k) of an (n, 3) integer array; InputError naming `what` for another shape or a
 // negative index (outside the volume, rather than wrapped around).
 std::vector<image::VoxelIndex> voxel_indices(const py::array& points, const std::string& what);
+
+// A [k, j, i] uint8 array's bytes (copied: the algorithms work on their own copy anyway) and its size
+// (i, j, k); InputError for another dimension or dtype.
+std::vector<std::uint8_t> mask_bytes(const py::array& mask, image::VoxelIndex& size);
 
 // Voxel values handed to numpy without a copy, as a [k, j, i] array of size n (i, j, k).
 template <class T>
