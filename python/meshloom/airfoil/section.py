@@ -25,7 +25,7 @@ NacaSection = _airfoil.NacaSection
 __all__ = ["Airfoil", "NacaSection", "airfoil_from_points", "naca", "redistribute", "usual_te_spacing", "growth_ratio",
            "place_section", "MAX_TE_GAP", "SHARP_TOLERANCE"]
 
-# Defaults of the C++ AirfoilOptions (airfoil.hpp).
+# Defaults of the C++ AirfoilOptions (meshloom/airfoil/section.hpp).
 MAX_TE_GAP = 0.1
 SHARP_TOLERANCE = 1e-7
 _NACA_SAMPLES = 1001  # analytic points per side that the spline of a NACA section goes through
