@@ -1,6 +1,6 @@
 """Image to vessel surface: segmentation + loop removal + Marching Tetrahedra of the image inside
 the mask. Topology (closed, manifold, oriented, Euler characteristic, components), volume and
-distance to the phantom's exact surface; the command line; bad input."""
+distance to the phantom's exact surface; bad input (the command: tests/python/cli/test_image_cli.py)."""
 import json
 
 import numpy as np
@@ -10,10 +10,8 @@ from hypothesis import strategies as st
 from scipy import ndimage
 
 import meshloom
-from meshloom.cli import main
 from meshloom.examples.phantoms import make_phantom
 from meshloom.image import Volume, marching_tetrahedra, remove_diagonal_contacts
-from meshloom.io import read_surface
 from meshloom.pipeline.vessel import extract_vessel_surface, mask_field
 
 SHAPE, SPACING = (128, 128, 96), (0.3, 0.3, 0.4)  # tube radius 2.3 mm, 7.6 voxels
@@ -134,65 +132,3 @@ def test_bad_input(tube):
         mask_field(tube.volume, tube.volume.with_data(np.zeros(tube.volume.shape, np.uint8)), 0.5)
     with pytest.raises(meshloom.InputError, match="shape"):
         mask_field(tube.volume, Volume(np.ones((3, 3, 3), np.uint8)), 0.5)
-
-
-# ------------------------------------------------------------------------------------------ CLI
-
-def test_surface_command_writes_surface_report_and_pictures(tmp_path, capsys):
-    image = tmp_path / "kissing.nii.gz"
-    assert main(["phantom", "--kind", "kissing", "--shape", "80", "88", "64", "--spacing", "0.3", "0.3", "0.4",
-                 "-o", str(image)]) == 0
-    seed = json.loads((tmp_path / "kissing.truth.json").read_text())
-    from meshloom.examples.phantoms import read_truth
-    x, y, z = read_truth(tmp_path / "kissing.truth.json").seed_point
-    out = tmp_path / "vessel.vtp"
-    assert main(["surface", str(image), "--seed", str(x), str(y), str(z), "-o", str(out),
-                 "--mask", str(tmp_path / "tree.nii.gz")]) == 0
-    s = read_surface(out)
-    assert s.is_closed_manifold() and s.genus() == 0
-    report = json.loads((tmp_path / "vessel-report.json").read_text())
-    assert report["genus"] == 0 and report["components"] == 1 and report["loops"]["loops"]
-    assert "distance_to_truth" in report  # the truth beside the image was found
-    for png in ("vessel-mip.png", "vessel.png"):
-        assert (tmp_path / png).stat().st_size > 10_000
-    assert (tmp_path / "tree.nii.gz").exists()
-    assert "genus 0" in capsys.readouterr().out
-    assert seed["kind"] == "kissing"
-
-
-@pytest.mark.parametrize("ext", [".stl", ".ply"])
-def test_surface_command_formats(tmp_path, ext, tube):
-    image = tmp_path / "tube.nii.gz"
-    tube.write(image)
-    x, y, z = tube.truth.seed_point
-    out = tmp_path / f"tube{ext}"
-    assert main(["surface", str(image), "--seed", str(x), str(y), str(z), "-o", str(out), "--no-pictures"]) == 0
-    s = read_surface(out)
-    assert s.is_closed_manifold() and s.euler_characteristic() == 2
-
-
-def test_surface_command_checks_its_outputs_before_the_work(tmp_path, capsys, tube):
-    image = tmp_path / "tube.nii.gz"
-    tube.write(image)
-    x, y, z = (str(v) for v in tube.truth.seed_point)
-    out = tmp_path / "s.vtp"
-    assert main(["surface", str(image), "--seed", x, y, z, "-o", str(out), "--mask", str(tmp_path / "m.xyz")]) == 2
-    assert "volume format" in capsys.readouterr().err and not out.exists()  # refused before segmenting
-    assert main(["surface", str(image), "--seed", x, y, z, "-o", str(out), "--no-loop-removal", "--keep-rings"]) == 2
-    assert "--no-loop-removal" in capsys.readouterr().err and not out.exists()
-    report = tmp_path / "new" / "folder" / "r.json"
-    assert main(["surface", str(image), "--seed", x, y, z, "-o", str(out), "--report", str(report),
-                 "--no-pictures"]) == 0
-    assert json.loads(report.read_text())["genus"] == 0
-
-
-def test_surface_command_errors(tmp_path, capsys, tube):
-    image = tmp_path / "tube.nii.gz"
-    tube.write(image)
-    assert main(["surface", str(image), "-o", str(tmp_path / "s.vtp")]) == 2
-    assert "seed" in capsys.readouterr().err
-    assert main(["surface", str(image), "--seed-voxel", "0", "0", "0", "-o", str(tmp_path / "s.vtp")]) == 2
-    assert "the seed is probably in the background" in capsys.readouterr().err
-    x, y, z = tube.truth.seed_point
-    assert main(["surface", str(image), "--seed", str(x), str(y), str(z), "-o", str(tmp_path / "s.xyz")]) == 2
-    assert ".xyz" in capsys.readouterr().err
