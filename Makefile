@@ -25,7 +25,8 @@ install: system-deps venv
 	$(VPY) -m pip install --quiet --no-build-isolation --no-deps .
 	@$(VENV)/bin/meshloom --version
 
-test: install test-cpp test-python test-consumer
+# The docs build too: a broken link, page or docstring fails the tests.
+test: install test-cpp test-python test-consumer docs
 
 test-cpp: system-deps venv
 	$(VENV)/bin/cmake -S . -B build/cpp -G Ninja -DMESHLOOM_PYTHON=OFF -DCMAKE_BUILD_TYPE=Release

@@ -17,7 +17,7 @@ def add_commands(sub) -> None:
     from ..plot.grids import DEFAULT_METRIC
 
     p = sub.add_parser("build", help="build the structured grids of a TOML job file",
-                       description="Build the blocks of a TOML job file (see meshloom.structured.jobs for the "
+                       description="Build the blocks of a TOML job file (see meshloom.pipeline.jobs for the "
                                    "format; an example ships in meshloom/data/jobs/channel.toml), check their "
                                    "connections, write the grid, a quality report and optionally a PNG.")
     p.add_argument("job", help="job file (.toml)")

@@ -14,7 +14,8 @@ import numpy as np
 
 from .._core import InputError
 from ..files import atomic_write
-from ..image.loop_removal import LoopRemoval, remove_loops as cut_loops
+from ..image.loop_removal import LoopRemoval
+from ..image.loop_removal import remove_loops as cut_loops
 from ..image.region_growing import connected_threshold, estimate_thresholds
 from ..image.volume import Volume
 from ..io.volumes import volume_format, write_volume

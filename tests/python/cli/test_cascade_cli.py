@@ -7,7 +7,6 @@ import pytest
 from meshloom import io
 from meshloom.cli import main
 
-
 PNG = b"\x89PNG\r\n\x1a\n"
 CASCADE = ["cascade", "--naca", "0012", "--pitch", "1", "--stagger", "20", "--ni", "61", "--nj", "17"]
 

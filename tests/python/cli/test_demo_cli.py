@@ -9,7 +9,6 @@ import pytest
 from meshloom import io
 from meshloom.cli import main
 
-
 PNG = b"\x89PNG\r\n\x1a\n"
 
 
@@ -105,16 +104,4 @@ def test_demo_writes_every_case(tmp_path):
     su2 = (tmp_path / "naca0012-C.su2").read_text()
     assert su2.startswith("NDIME= 2") and "MARKER_TAG" in su2
 
-
-def test_cut_kink_measures_the_turn_across_an_o_grid_cut():
-    from meshloom.examples import tfi as examples
-    from meshloom.structured.quality import cut_kink
-
-    ring = examples.annulus(65, 9).points
-    kink, typical = cut_kink(ring)
-    assert kink == pytest.approx(360 / 64, rel=1e-6) and typical == pytest.approx(360 / 64, rel=1e-6)
-    bent = ring.copy()
-    bent[0, 1:-1] = bent[-1, 1:-1] = 1.03 * bent[0, 1:-1]  # the cut points moved outward: a kink there only
-    kink, typical = cut_kink(bent)
-    assert kink > 3 * typical and typical == pytest.approx(360 / 64, rel=1e-6)
 

@@ -9,7 +9,6 @@ import pytest
 from meshloom import io
 from meshloom.cli import main
 
-
 PNG = b"\x89PNG\r\n\x1a\n"
 
 

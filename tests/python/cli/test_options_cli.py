@@ -6,7 +6,6 @@ import pytest
 from meshloom import io
 from meshloom.cli import main
 
-
 AIRFOIL = ["airfoil", "--naca", "0012", "--topology", "O", "--ni", "81", "--nj", "21", "--first-cell", "1e-4",
            "--farfield", "5"]
 

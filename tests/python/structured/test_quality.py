@@ -10,6 +10,7 @@ import meshloom
 from meshloom._core import structured as _core
 from meshloom.examples import tfi as examples
 from meshloom.structured import MultiBlockGrid, StructuredGrid, grid_quality, multiblock_quality
+from meshloom.structured.quality import cut_kink
 
 FIELDS_2D = ["jacobian", "min_corner_jacobian", "skewness", "max_angle_deviation_deg", "aspect_ratio",
              "stretch_i", "stretch_j"]
@@ -369,3 +370,13 @@ def test_max_growth_along_i_sees_a_spacing_jump_either_way():
     assert max_growth_along_i([StructuredGrid(points)]) == pytest.approx(7.0)
     assert max_growth_along_i([StructuredGrid(points[:3])]) == pytest.approx(0.0)
     assert max_growth_along_i([StructuredGrid(points[1:5])]) == pytest.approx(3.0)  # shrinking counts too
+
+
+def test_cut_kink_measures_the_turn_across_an_o_grid_cut():
+    ring = examples.annulus(65, 9).points
+    kink, typical = cut_kink(ring)
+    assert kink == pytest.approx(360 / 64, rel=1e-6) and typical == pytest.approx(360 / 64, rel=1e-6)
+    bent = ring.copy()
+    bent[0, 1:-1] = bent[-1, 1:-1] = 1.03 * bent[0, 1:-1]  # the cut points moved outward: a kink there only
+    kink, typical = cut_kink(bent)
+    assert kink > 3 * typical and typical == pytest.approx(360 / 64, rel=1e-6)
