@@ -36,16 +36,8 @@ from ..structured.multiblock import BoundaryPatch, Connection, MultiBlockGrid
 from ..structured.stretching import tanh_two_sided
 from ..structured.tfi import tfi
 from .blunt_edge import checked_base_block, outlet_lines
-from .periodic_shift import (
-    best_shift,
-    check_shift_range,
-    explicit_shift,
-    least_skew,
-    periodic_pairs,
-    shift_candidates,
-    shift_note,
-    shifted_pairs,
-)
+from .periodic_shift import (best_shift, check_shift_range, explicit_shift, least_skew, periodic_pairs,
+                             shift_candidates, shift_note, shifted_pairs)
 
 __all__ = ["PassageGrid", "HBlock", "h_type", "passage_block", "auto_shifts", "extension_rows"]
 

@@ -1,15 +1,8 @@
 """meshloom airfoil: the grid around a NACA section or an airfoil file (pipeline.airfoil_run)."""
 from __future__ import annotations
 
-from .options import (
-    add_solve_limits,
-    add_y_plus_arguments,
-    first_cell,
-    format_help,
-    output_format,
-    section,
-    solve_limits,
-)
+from .options import (add_solve_limits, add_y_plus_arguments, first_cell, format_help, output_format, section,
+                      solve_limits)
 
 # The formats the command writes; the names are a contract: scripts pass them.
 AIRFOIL_FORMATS = ("plot3d-ascii", "plot3d", "vts", "cgns", "su2")

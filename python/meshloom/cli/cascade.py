@@ -3,15 +3,8 @@ from __future__ import annotations
 
 import re
 
-from .options import (
-    add_solve_limits,
-    add_y_plus_arguments,
-    first_cell,
-    format_help,
-    output_format,
-    section,
-    solve_limits,
-)
+from .options import (add_solve_limits, add_y_plus_arguments, first_cell, format_help, output_format, section,
+                      solve_limits)
 
 # The formats the command writes; the names are a contract: scripts pass them.
 CASCADE_FORMATS = ("plot3d-ascii", "plot3d", "cgns", "su2")

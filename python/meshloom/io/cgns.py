@@ -47,15 +47,8 @@ import numpy as np
 from .. import _core
 from .._core import InputError
 from ..structured.grid import StructuredGrid
-from ..structured.multiblock import (
-    FACES_2D,
-    FACES_3D,
-    BoundaryPatch,
-    Connection,
-    MultiBlockGrid,
-    face_range,
-    in_face_axes,
-)
+from ..structured.multiblock import (FACES_2D, FACES_3D, BoundaryPatch, Connection, MultiBlockGrid, face_range,
+                                     in_face_axes)
 from ._blocks import as_blocks
 
 __all__ = ["read_cgns", "write_cgns", "cgns_boundary_names", "BC_TYPES"]

@@ -4,16 +4,8 @@ import numpy as np
 import pytest
 
 import meshloom
-from meshloom.examples.phantoms import (
-    Phantom,
-    PhantomTruth,
-    make_phantom,
-    phantom_geometry,
-    read_truth,
-    render_phantom,
-    truth_path,
-    write_truth,
-)
+from meshloom.examples.phantoms import (Phantom, PhantomTruth, make_phantom, phantom_geometry, read_truth,
+                                        render_phantom, truth_path, write_truth)
 from meshloom.io import read_volume
 
 CLEAN = {"noise": 0.0, "blur": 0.0, "clutter": 0.0}

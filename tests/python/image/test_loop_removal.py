@@ -10,15 +10,8 @@ from scipy.sparse.csgraph import connected_components
 
 import meshloom
 from meshloom.examples.phantoms import make_phantom
-from meshloom.image import (
-    LoopRemoval,
-    Volume,
-    connected_threshold,
-    marching_tetrahedra,
-    mask_topology,
-    remove_loops,
-    skeletonize,
-)
+from meshloom.image import (LoopRemoval, Volume, connected_threshold, marching_tetrahedra, mask_topology, remove_loops,
+                            skeletonize)
 
 CLEAN = dict(noise=0.0, blur=0.0, clutter=0.0)
 

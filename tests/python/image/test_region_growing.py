@@ -6,13 +6,8 @@ from scipy.sparse.csgraph import connected_components
 
 import meshloom
 from meshloom.examples.phantoms import make_phantom
-from meshloom.image import (
-    Volume,
-    connected_threshold,
-    estimate_thresholds,
-    marching_tetrahedra,
-    remove_diagonal_contacts,
-)
+from meshloom.image import (Volume, connected_threshold, estimate_thresholds, marching_tetrahedra,
+                            remove_diagonal_contacts)
 
 SHAPE, SPACING = (48, 44, 40), (0.5, 0.5, 0.6)
 

@@ -8,16 +8,8 @@ import pytest
 import meshloom
 from meshloom import io
 from meshloom.examples import tfi
-from meshloom.pipeline.grid_files import (
-    GridRun,
-    quality_text,
-    refuse_unconverged,
-    say_figures,
-    write_example,
-    write_grid_file,
-    write_report,
-    write_with_report,
-)
+from meshloom.pipeline.grid_files import (GridRun, quality_text, refuse_unconverged, say_figures, write_example,
+                                          write_grid_file, write_report, write_with_report)
 from meshloom.structured.multiblock import MultiBlockGrid
 
 PNG = b"\x89PNG\r\n\x1a\n"
