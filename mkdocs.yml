@@ -41,6 +41,7 @@ nav:
       - guide/image-to-surface.md
       - guide/command-line.md
       - guide/cpp-library.md
+      - guide/moved-names.md
   - API reference: reference/
 
 plugins:

@@ -53,7 +53,11 @@ def test_every_public_header_has_its_cpp_test(stem):
     if stem in NOT_TESTED_ALONE:
         return
     area, name = stem.split("/")
-    assert list((REPO / "cpp" / "tests" / area).glob(f"test_{name}*.cpp")), stem
+    longer = [s.split("/")[1] for s in headers() if s.startswith(f"{area}/{name}_")]  # elliptic_3d for elliptic
+    tests = [p.stem[len("test_"):] for p in (REPO / "cpp" / "tests" / area).glob(f"test_{name}*.cpp")]
+    own = [t for t in tests if (t == name or t.startswith(name + "_"))
+           and not any(t == s or t.startswith(s + "_") for s in longer)]
+    assert own, f"no cpp/tests/{area}/test_{name}.cpp (or test_{name}_<case>.cpp)"
 
 
 @pytest.mark.parametrize("stem", bindings())
@@ -62,7 +66,8 @@ def test_every_binding_has_its_header_and_python_module(stem):
         return
     assert (HEADERS / f"{stem}.hpp").exists(), f"bindings/{stem} binds no header of that name"
     if stem not in NOT_WRAPPED:
-        assert (REPO / "python" / "meshloom" / f"{stem}.py").exists(), f"no python/meshloom/{stem}.py for bindings/{stem}"
+        module = REPO / "python" / "meshloom" / f"{stem}.py"
+        assert module.exists(), f"no python/meshloom/{stem}.py for bindings/{stem}"
 
 
 def test_the_exceptions_are_still_needed():

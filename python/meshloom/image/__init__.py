@@ -13,7 +13,7 @@ fuzzy connectedness, topology counts, skeletons, loop removal and Marching Tetra
 
 Volume files are in meshloom.io (read_volume, write_volume, read_dicom_series), phantoms with
 exact geometry in meshloom.examples.phantoms, pictures in meshloom.plot.image and the whole
-image-to-surface run in meshloom.pipeline.vessel.
+image-to-surface run in meshloom.pipeline.vessel_surface.
 """
 from __future__ import annotations
 

@@ -19,8 +19,9 @@ __all__ = ["plot_wall_cases", "plot_hold_cases", "plot_mixed_walls", "plot_slidi
 
 def plot_wall_cases(path: str | Path, layers: int = 8) -> Path:
     """Write a PNG: per case of ``CASES`` (meshloom.examples.elliptic_3d_walls) a section of the
-    first ``layers`` layers off the wall, the initial grid (left) and the grid after ``elliptic_3d`` with wall control on that face at the
-    case's first cell (right), titled with the largest wall angle and first-cell error."""
+    first ``layers`` layers off the wall, the initial grid (left) and the grid after ``elliptic_3d``
+    with wall control on that face at the case's first cell (right), titled with the largest wall
+    angle and first-cell error."""
     import matplotlib
 
     matplotlib.use("Agg")
@@ -42,9 +43,10 @@ def plot_wall_cases(path: str | Path, layers: int = 8) -> Path:
 
 def plot_hold_cases(path: str | Path, layers: int = 8) -> Path:
     """Write a PNG: per case of ``CASES`` (meshloom.examples.elliptic_3d_walls) a section of the
-    first ``layers`` layers off the wall, the initial grid (left), the grid after ``elliptic_3d`` with that wall held one layer deep
-    (``wall_control="hold"``, middle) and under wall control at the initial heights (right), titled
-    with the largest wall angle and the largest line turn at the points the held solve moves."""
+    first ``layers`` layers off the wall, the initial grid (left), the grid after ``elliptic_3d``
+    with that wall held one layer deep (``wall_control="hold"``, middle) and under wall control at
+    the initial heights (right), titled with the largest wall angle and the largest line turn at the
+    points the held solve moves."""
     import matplotlib
 
     matplotlib.use("Agg")
@@ -100,8 +102,8 @@ def plot_mixed_walls(path: str | Path, first_cell: float = 0.071) -> Path:
 def plot_sliding_cases(path: str | Path) -> Path:
     """Write a PNG: per case of ``SLIDING_CASES`` (meshloom.examples.elliptic_3d_walls) a section
     through lines that meet its sliding faces, after ``elliptic_3d`` with those faces fixed (left),
-    sliding (middle) and sliding with their edges (right, ``sliding_edges=True``), titled with the largest angle of a line off a
-    sliding face's normal (``first_cells``)."""
+    sliding (middle) and sliding with their edges (right, ``sliding_edges=True``), titled with the
+    largest angle of a line off a sliding face's normal (``first_cells``)."""
     import matplotlib
 
     matplotlib.use("Agg")

@@ -31,7 +31,7 @@ from ..structured.elliptic import elliptic
 from ..structured.quality import cut_kink, grid_quality
 from . import case_figures
 from .jobs import load_job, run_job
-from .vessel import extract_vessel_surface
+from .vessel_surface import extract_vessel_surface
 
 
 def _cases():

@@ -1,5 +1,5 @@
 """From an image to the vessel surface and its files (``meshloom surface``): the outputs checked
-before the work, the phantom truth found beside the image, pipeline.vessel's surface written with
+before the work, the phantom truth found beside the image, pipeline.vessel_surface's surface written with
 its JSON report, the loop-free mask if asked, and pictures (a maximum-intensity projection with the
 segmentation outline, a rendering).
 
@@ -20,7 +20,7 @@ from ..io.surfaces import SURFACE_EXTENSIONS, write_surface
 from ..io.volumes import volume_format, write_volume
 from ..plot.image import plot_mip, render_surface
 from .grid_files import Say, silent
-from .vessel import VesselSurface, extract_vessel_surface
+from .vessel_surface import VesselSurface, extract_vessel_surface
 
 __all__ = ["VesselFiles", "VesselRun", "phantom_truth", "run_vessel", "vessel_files"]
 
@@ -85,7 +85,7 @@ def run_vessel(volume: Volume, seeds, files: VesselFiles, *, seeds_in: str = "ph
                upper: float | None = None, radius_mm: float = 5.0, remove_loops: bool = True, keep_rings=False,
                smoothing_mm: float | None = None, truth: PhantomTruth | None = None, pictures: bool = True,
                say: Say = None) -> VesselRun:
-    """The vessel surface of ``volume`` grown from ``seeds`` (pipeline.vessel.extract_vessel_surface
+    """The vessel surface of ``volume`` grown from ``seeds`` (pipeline.vessel_surface.extract_vessel_surface
     with the same keywords) written to ``files`` (vessel_files): the surface, the mask if it names
     one, with ``pictures`` the MIP and the rendering, and the JSON report (the surface's topology,
     loops cut, volume, timings; the distance to ``truth``, a PhantomTruth, when given; the

@@ -1,4 +1,4 @@
-"""Index-shifted periodic matching of cascade passage grids (cascade_shift.py): point i of the
+"""Index-shifted periodic matching of cascade passage grids (cascade/periodic_shift.py): point i of the
 lower periodic line paired with point i + m of the upper one, so that the lines across the inflow
 and outflow extensions run nearly normal to the flow."""
 

@@ -5,6 +5,7 @@ import json
 import pytest
 
 from meshloom import io
+from meshloom.airfoil import elliptic_smoothing
 from meshloom.cli import main
 
 PNG = b"\x89PNG\r\n\x1a\n"
@@ -132,3 +133,37 @@ def test_an_elliptic_solve_stalled_at_its_round_off_floor_names_a_tolerance_that
     assert "round-off floor" in err and "give --tolerance" in err and "--max-iterations" not in err
     assert not out.exists()
 
+
+def test_cli_passes_the_interior_control_to_the_elliptic_solve(tmp_path, monkeypatch):
+    seen = []
+    solve = elliptic_smoothing.elliptic  # C- and O-grids are solved there
+
+    def recording(*args, **kwargs):
+        # Records the choice, then solves with the one that works around an airfoil (the
+        # other two fold there), so that every run gets to write its grid.
+        seen.append(kwargs["interior_control"])
+        return solve(*args, **{**kwargs, "interior_control": "initial"})
+
+    monkeypatch.setattr(elliptic_smoothing, "elliptic", recording)
+    base = ["airfoil", "--naca", "0012", "--ni", "120", "--nj", "30", "--first-cell", "1e-4", "--farfield", "8",
+            "--method", "elliptic"]
+    assert main([*base, "-o", str(tmp_path / "a.x")]) == 0
+    for choice in ("initial", "thomas-middlecoff", "none"):
+        assert main([*base, "--interior-control", choice, "-o", str(tmp_path / f"{choice}.x")]) == 0
+    assert seen == ["initial", "initial", "thomas-middlecoff", "none"]
+
+
+def test_cli_interior_control_errors(tmp_path, capsys):
+    out = str(tmp_path / "g.x")
+    assert main(["airfoil", "--naca", "0012", "--interior-control", "none", "-o", out]) == 2
+    assert "applies to --method elliptic" in capsys.readouterr().err
+    with pytest.raises(SystemExit):
+        main(["airfoil", "--naca", "0012", "--method", "elliptic", "--interior-control", "tm", "-o", out])
+    assert "invalid choice: 'tm'" in capsys.readouterr().err
+
+
+def test_cli_help_describes_the_interior_control(capsys):
+    with pytest.raises(SystemExit):
+        main(["airfoil", "--help"])
+    out = capsys.readouterr().out
+    assert "--interior-control" in out and "thomas-middlecoff" in out

@@ -12,7 +12,7 @@ from meshloom.examples.phantoms import make_phantom
 from meshloom.image import mask_topology
 from meshloom.io import read_surface, read_volume
 
-# The surface commands' tube (as tests/python/pipeline/test_vessel.py's): radius 2.3 mm, 7.6 voxels.
+# The surface commands' tube (as tests/python/pipeline/test_vessel_surface.py's): radius 2.3 mm, 7.6 voxels.
 SHAPE, SPACING = (128, 128, 96), (0.3, 0.3, 0.4)
 
 

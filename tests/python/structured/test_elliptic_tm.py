@@ -1,9 +1,8 @@
-"""Thomas-Middlecoff interior control on C-grids (issue 3) and the CLI's --interior-control."""
+"""Thomas-Middlecoff interior control on C-grids (issue 3); the CLI's --interior-control is tested
+in tests/python/cli/test_airfoil_cli.py."""
 import numpy as np
 import pytest
 
-from meshloom.airfoil import elliptic_smoothing
-from meshloom.cli import main
 from meshloom.structured import elliptic
 from meshloom.structured.hyperbolic import hyperbolic
 
@@ -71,39 +70,3 @@ def test_lines_off_the_wall_keep_the_wall_point_distribution():
         assert wall_fraction_deviation(tm, j) < 0.8 * wall_fraction_deviation(p0, j)
         assert wall_fraction_deviation(tm, j) < 0.8 * wall_fraction_deviation(initial, j)
     assert wall_fraction_deviation(tm, 1) < 2e-3
-
-
-def test_cli_passes_the_interior_control_to_the_elliptic_solve(tmp_path, monkeypatch):
-    seen = []
-    solve = elliptic_smoothing.elliptic  # C- and O-grids are solved there
-
-    def recording(*args, **kwargs):
-        # Records the choice, then solves with the one that works around an airfoil (the
-        # other two fold there), so that every run gets to write its grid.
-        seen.append(kwargs["interior_control"])
-        return solve(*args, **{**kwargs, "interior_control": "initial"})
-
-    monkeypatch.setattr(elliptic_smoothing, "elliptic", recording)
-    base = ["airfoil", "--naca", "0012", "--ni", "120", "--nj", "30", "--first-cell", "1e-4", "--farfield", "8",
-            "--method", "elliptic"]
-    assert main([*base, "-o", str(tmp_path / "a.x")]) == 0
-    for choice in ("initial", "thomas-middlecoff", "none"):
-        assert main([*base, "--interior-control", choice, "-o", str(tmp_path / f"{choice}.x")]) == 0
-    assert seen == ["initial", "initial", "thomas-middlecoff", "none"]
-
-
-def test_cli_interior_control_errors(tmp_path, capsys):
-    out = str(tmp_path / "g.x")
-    assert main(["airfoil", "--naca", "0012", "--interior-control", "none", "-o", out]) == 2
-    assert "applies to --method elliptic" in capsys.readouterr().err
-    with pytest.raises(SystemExit):
-        main(["airfoil", "--naca", "0012", "--method", "elliptic", "--interior-control", "tm", "-o", out])
-    assert "invalid choice: 'tm'" in capsys.readouterr().err
-
-
-def test_cli_help_describes_the_interior_control(capsys):
-    with pytest.raises(SystemExit):
-        main(["airfoil", "--help"])
-    out = capsys.readouterr().out
-    assert "--interior-control" in out and "thomas-middlecoff" in out
-

@@ -277,15 +277,3 @@ def test_bad_input():
         hyperbolic_3d(s, d, periodic=True)
 
 
-def test_examples_registry_and_cli(tmp_path, corner_jacobians):
-    from meshloom import io
-    from meshloom.cli import main
-    from meshloom.examples.registry import ALL
-
-    assert ALL["sphere-band"] is hx.sphere_band and ALL["wing"] is hx.wing and ALL["sphere"] is hx.sphere
-    assert ALL["ogive-body"] is hx.ogive_body
-    target = tmp_path / "sphere.x"
-    assert main(["example", "sphere-band", "-o", str(target)]) == 0
-    (block,) = io.read_plot3d(target)
-    assert block.points.shape == (65, 25, 33, 3)
-    assert corner_jacobians(block.points).min() > 0

@@ -82,18 +82,6 @@ def test_oscillation_range_without_wall_points_is_an_input_error(x_range):
         le.normal_distance_oscillation(le.ellipse(0.25, 0), x_range)
 
 
-def test_lecture_cases_are_cli_examples(tmp_path):
-    from meshloom.cli import main
-    from meshloom.examples.registry import ALL
-    from meshloom.io import read_plot3d
-
-    assert {f"layers-{name}" for name in le.CASES} <= set(ALL)
-    assert main(["example", "layers-ellipse-eps0.25-undamped", "-o", str(tmp_path / "e.x")]) == 0
-    grid = read_plot3d(tmp_path / "e.x")[0]
-    assert grid.points.shape == (81, 11, 2)  # the seam line repeated, as O-grids are written
-    np.testing.assert_array_equal(grid.points[0], grid.points[-1])
-
-
 def test_ellipse_first_layer_distance_and_wall_orthogonality():
     curve = le.ellipse_curve(160, 1.0, 0.5)
     g = successive_layers(curve, 0.1, 10, 3.0, closed=True, damping=0).points

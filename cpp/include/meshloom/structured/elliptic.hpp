@@ -83,7 +83,7 @@ struct EllipticOptions {
   int smoothing_passes = 5;      // smoothing of the interior control functions (P along eta)
   // Passes of Q along xi; -1: as many as smoothing_passes. Where the initial grid's lines all
   // carry the same layer distances (a hyperbolic grid), Q varies along xi only by the wall's
-  // curvature, a real term: smoothing it moved thin noses' first lines (see airfoil_grids.py).
+  // curvature, a real term: smoothing it moved thin noses' first lines (see python/meshloom/airfoil/elliptic_smoothing.py).
   int smoothing_passes_q = -1;
   // Converged when every point satisfies its equations to `tolerance` of its local cell size (the
   // largest Jacobi correction divided by the smaller of the point's two spacings) and every

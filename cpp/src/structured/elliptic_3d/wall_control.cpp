@@ -225,7 +225,7 @@ void apply_corrections(Problem& pb, const Eigen::VectorXd& v, Eigen::Index wall_
 // once frozen), at most a quarter of its height per step. The chain's response is that of a
 // converged line while the Picard iterate lags behind it, so full steps overshoot: gain 1
 // diverges on a 33^3 shell asked for a 25 % higher first cell, 0.3-0.5 converge fastest on all
-// the cases tried (shell, annulus, bump; elliptic_3d_wall_examples.py). The cap keeps a steep
+// the cases tried (shell, annulus, bump; python/meshloom/examples/elliptic_3d_walls.py). The cap keeps a steep
 // initial lean (45 degrees and more) from being taken in one step.
 void take_misses(const Problem& pb, bool frozen, Eigen::VectorXd& f, Eigen::Index wall_at) {
   const double gain = 0.4, max_move = 0.25;

@@ -1,6 +1,7 @@
 """Elliptic O-grids around thin sharp sections (issue 3): NACA 0006's nose (radius 0.004 chord)
 folded its leading-edge cell under full Hilgenstock-White steps, which overshot and alternated; a
-step that reverses the last one now moves the first line by at most half its height (elliptic.cpp)."""
+step that reverses the last one now moves the first line by at most half its height
+(cpp/src/structured/elliptic/wall_control.cpp)."""
 import numpy as np
 import pytest
 

@@ -12,7 +12,7 @@ from scipy import ndimage
 import meshloom
 from meshloom.examples.phantoms import make_phantom
 from meshloom.image import Volume, marching_tetrahedra, remove_diagonal_contacts
-from meshloom.pipeline.vessel import extract_vessel_surface, mask_field
+from meshloom.pipeline.vessel_surface import extract_vessel_surface, mask_field
 
 SHAPE, SPACING = (128, 128, 96), (0.3, 0.3, 0.4)  # tube radius 2.3 mm, 7.6 voxels
 
