@@ -26,6 +26,7 @@ pybind11_add_module(_core MODULE
   image/loop_removal.cpp
   image/fuzzy_connectedness.cpp
   image/contour_volume.cpp
+  centerline/tree.cpp
   surface/delaunay_2d.cpp
   volume/tetrahedralize_box.cpp
   io/cgns.cpp

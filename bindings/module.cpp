@@ -30,6 +30,8 @@ void bind_image_loop_removal(py::module_& m);
 void bind_image_fuzzy_connectedness(py::module_& m);
 void bind_image_contour_volume(py::module_& m);
 
+void bind_centerline_tree(py::module_& m);
+
 void bind_surface_delaunay_2d(py::module_& m);
 
 void bind_volume_tetrahedralize_box(py::module_& m);
@@ -76,6 +78,9 @@ PYBIND11_MODULE(_core, m) {
   b::bind_image_loop_removal(image);
   b::bind_image_fuzzy_connectedness(image);
   b::bind_image_contour_volume(image);
+
+  auto centerline = m.def_submodule("centerline", "Centerlines, radii and branch graphs of vessel trees (chapter 7.3)");
+  b::bind_centerline_tree(centerline);
 
   auto surface = m.def_submodule("surface", "Triangle-surface algorithms");
   b::bind_surface_delaunay_2d(surface);

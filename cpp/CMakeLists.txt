@@ -51,6 +51,7 @@ add_library(meshloom SHARED
   src/image/loop_removal.cpp
   src/image/fuzzy_connectedness.cpp
   src/image/contour_volume.cpp
+  src/centerline/tree.cpp
   src/surface/delaunay_2d.cpp
   src/volume/tetrahedralize_box.cpp
   src/io/cgns.cpp

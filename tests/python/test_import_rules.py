@@ -33,7 +33,7 @@ ALLOWED = {
     "volume": {"surface", "centerline"},
     "partition": {"volume"},
     "airfoil": {"structured"},
-    "io": {"structured", "airfoil", "surface", "image", "volume"},
+    "io": {"structured", "airfoil", "surface", "image", "centerline", "volume"},
     "cascade": {"structured", "airfoil", "io"},  # io: a blade given as a coordinate file
     "plot": AREAS,
     "examples": AREAS | {"io"},
@@ -43,7 +43,7 @@ ALLOWED = {
 }
 # io serializes the data types of the areas and imports nothing else of theirs.
 DATA_TYPES = {"meshloom.structured.grid", "meshloom.structured.multiblock", "meshloom.airfoil.section",
-              "meshloom.surface.triangle_surface", "meshloom.image.volume"}
+              "meshloom.surface.triangle_surface", "meshloom.image.volume", "meshloom.centerline.tree"}
 
 
 def module_files(source: Path, root: str = ROOT) -> dict[str, Path]:

@@ -1,3 +1,7 @@
 """Centerlines, radii, the branch graph, bifurcation angles and the reconstruction of a vessel tree
-from truncated cones (chapter 7.3). Not built yet: this package is where that work lands (issue 15),
-one module per algorithm, named as its C++ header (extract, reconstruct, ...)."""
+from truncated cones (chapter 7.3), one module per algorithm, named as its C++ header in
+cpp/include/meshloom/centerline/: tree (the CenterlineTree type every step shares); extraction from
+an image or a surface and the reconstruction land here next (issue 15)."""
+from .tree import BranchPoint, CenterlineTree
+
+__all__ = ["BranchPoint", "CenterlineTree"]
