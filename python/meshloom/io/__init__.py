@@ -14,13 +14,16 @@ surfaces. One module per format; the private modules _vtk_xml and _blocks serve 
     write_su2(path, grid, boundaries=None)    (SU2 native mesh, through meshio)
 
 Triangle surfaces (meshloom.surface.TriangleSurface): ``write_surface(path, surface)`` /
-``read_surface(path)`` for .vtp (VTK PolyData), .stl, .ply, .obj, .vtk and .vtu.
+``read_surface(path)`` for .vtp (VTK PolyData), .stl, .ply, .obj, .vtk and .vtu. Centerline trees
+(meshloom.centerline.CenterlineTree): ``write_centerlines(path, tree)`` / ``read_centerlines(path)``,
+.vtp polylines with the point array ``Radius`` and the cell arrays ``BranchId`` and ``ParentBranchId``.
 
 Bad or unreadable files raise ``meshloom.InputError`` with a message naming the problem.
 """
 from __future__ import annotations
 
 from .airfoil_dat import read_airfoil, write_airfoil
+from .centerlines import read_centerlines, write_centerlines
 from .cgns import cgns_boundary_names, read_cgns, write_cgns
 from .grid_formats import formats, read_grid, register_format, write_grid
 from .plot3d import read_plot3d, write_plot3d
@@ -36,4 +39,5 @@ __all__ = [
     "read_cgns", "write_cgns", "cgns_boundary_names", "write_su2", "su2_markers",
     "read_volume", "write_volume", "read_dicom_series", "volume_format", "VOLUME_EXTENSIONS",
     "read_surface", "write_surface", "read_vtp", "write_vtp", "SURFACE_EXTENSIONS",
+    "read_centerlines", "write_centerlines",
 ]

@@ -176,3 +176,19 @@ class ArrayReader:
 
 def b64_bytes(text: str) -> bytes:
     return "".join(text.split()).encode("ascii")
+
+
+def checked_arrays(values: dict | None, count: int, what: str) -> dict[str, np.ndarray]:
+    """Point or cell data to write: name -> a little-endian numeric array of ``count`` rows (bools as
+    uint8); InputError naming the array for another dtype or shape."""
+    out = {}
+    for name, array in (values or {}).items():
+        array = np.asarray(array)
+        if array.dtype == bool:
+            array = array.astype(np.uint8)
+        if array.dtype.kind not in "iuf":
+            raise InputError(f"{what} data '{name}' must hold numbers, got dtype {array.dtype}")
+        if array.shape[:1] != (count,) or array.ndim > 2:
+            raise InputError(f"{what} data '{name}' must have shape ({count},) or ({count}, ncomp), got {array.shape}")
+        out[str(name)] = np.ascontiguousarray(array, dtype=array.dtype.newbyteorder("<"))
+    return out

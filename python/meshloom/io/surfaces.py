@@ -16,7 +16,7 @@ import numpy as np
 from .._core import InputError
 from ..files import read_bytes
 from ..surface.triangle_surface import TriangleSurface
-from ._vtk_xml import ArrayReader, data_array, parse_vtk_xml, write_xml
+from ._vtk_xml import ArrayReader, checked_arrays, data_array, parse_vtk_xml, write_xml
 
 __all__ = ["write_surface", "read_surface", "write_vtp", "read_vtp", "SURFACE_EXTENSIONS"]
 
@@ -40,26 +40,12 @@ def _check_surface(surface) -> TriangleSurface:
     return surface
 
 
-def _arrays(values: dict | None, count: int, what: str) -> dict[str, np.ndarray]:
-    out = {}
-    for name, array in (values or {}).items():
-        array = np.asarray(array)
-        if array.dtype == bool:
-            array = array.astype(np.uint8)
-        if array.dtype.kind not in "iuf":
-            raise InputError(f"{what} data '{name}' must hold numbers, got dtype {array.dtype}")
-        if array.shape[:1] != (count,) or array.ndim > 2:
-            raise InputError(f"{what} data '{name}' must have shape ({count},) or ({count}, ncomp), got {array.shape}")
-        out[str(name)] = np.ascontiguousarray(array, dtype=array.dtype.newbyteorder("<"))
-    return out
-
-
 def write_vtp(path, surface: TriangleSurface, point_data: dict | None = None, cell_data: dict | None = None,
               ascii: bool = False) -> None:
     """Write ``surface`` as VTK XML PolyData (inline base64 binary unless ``ascii``)."""
     surface = _check_surface(surface)
-    points_data = _arrays(point_data, len(surface.points), "point")
-    cells_data = _arrays(cell_data, len(surface.triangles), "cell")
+    points_data = checked_arrays(point_data, len(surface.points), "point")
+    cells_data = checked_arrays(cell_data, len(surface.triangles), "cell")
     if surface.patch is not None:
         cells_data.setdefault("patch", surface.patch.astype(np.int32))
     root = ET.Element("VTKFile", type="PolyData", version="1.0", byte_order="LittleEndian", header_type="UInt64")
@@ -135,8 +121,8 @@ def write_surface(path, surface: TriangleSurface, point_data: dict | None = None
 
     surface = _check_surface(surface)
     mesh = surface.to_meshio()
-    point_arrays = _arrays(point_data, len(surface.points), "point")
-    cell_arrays = _arrays(cell_data, len(surface.triangles), "cell")
+    point_arrays = checked_arrays(point_data, len(surface.points), "point")
+    cell_arrays = checked_arrays(cell_data, len(surface.triangles), "cell")
     if ext in (".stl", ".ply", ".obj"):
         # Geometry only; PLY has no 64-bit integers.
         mesh = meshio.Mesh(mesh.points, [("triangle", surface.triangles.astype(np.int32))])
