@@ -1,9 +1,10 @@
 """Pictures written as PNG files without a display: structured grids coloured by quality and
-cascade passages (grids), maximum-intensity projections and rendered surfaces (image), and the
-figure pieces several pictures share (sections)."""
+cascade passages (grids), maximum-intensity projections and rendered surfaces (image), centerline
+trees over either (centerlines), and the figure pieces several pictures share (sections)."""
+from .centerlines import plot_centerlines_mip, render_centerlines
 from .grids import DEFAULT_METRIC, leading_edge_box, plot_cascade, plot_grids
 from .image import plot_mip, render_surface
 from .sections import draw_section, save_figure
 
 __all__ = ["plot_grids", "plot_cascade", "leading_edge_box", "DEFAULT_METRIC", "plot_mip", "render_surface",
-           "draw_section", "save_figure"]
+           "draw_section", "save_figure", "plot_centerlines_mip", "render_centerlines"]

@@ -1,0 +1,132 @@
+"""Pieces the pictures of meshloom.plot share (private to the package): where a PNG may be written
+and its temporary name (written there, then renamed: a crash never leaves half a picture), the
+view direction of an azimuth and elevation, vertex-clustering decimation for matplotlib's 3-D
+polygons, and VTK's offscreen EGL rendering (the PyPI ``vtk`` wheel: no VTK object of the Debian
+build that the C++ core links ever reaches it)."""
+from __future__ import annotations
+
+import os
+import secrets
+from pathlib import Path
+
+import numpy as np
+
+from .._core import InputError
+
+
+def picture_path(path) -> Path:
+    path = Path(path)
+    if path.suffix.lower() != ".png":
+        raise InputError(f"pictures are written as PNG: the path must end in .png, got {str(path)!r}")
+    if not path.parent.is_dir():
+        raise InputError(f"the folder {str(path.parent)!r} does not exist")
+    return path
+
+
+def temporary_png(path: Path) -> Path:
+    return path.parent / f".{path.stem}.{secrets.token_hex(4)}.tmp.png"
+
+
+def view_direction(azimuth: float, elevation: float) -> np.ndarray:
+    a, e = np.radians(azimuth), np.radians(elevation)
+    return np.array([np.cos(e) * np.cos(a), np.cos(e) * np.sin(a), np.sin(e)])  # towards the viewer
+
+
+def decimate(points: np.ndarray, triangles: np.ndarray, max_triangles: int):
+    """Vertex clustering: merge the vertices in each cell of a grid, coarser until the triangles
+    that keep three distinct cells number at most max_triangles."""
+    if len(triangles) <= max_triangles:
+        return points, triangles
+    lo, hi = points.min(axis=0), points.max(axis=0)
+    cell = float(np.max(hi - lo)) / 256
+    while True:
+        key = np.floor((points - lo) / cell).astype(np.int64)
+        _, cluster = np.unique(key, axis=0, return_inverse=True)
+        cluster = cluster.reshape(-1)
+        t = cluster[triangles]
+        keep = (t[:, 0] != t[:, 1]) & (t[:, 1] != t[:, 2]) & (t[:, 0] != t[:, 2])
+        t = t[keep]
+        if len(t) <= max_triangles:
+            counts = np.bincount(cluster)
+            merged = np.stack([np.bincount(cluster, weights=points[:, c]) / counts for c in range(3)], axis=1)
+            return merged, t
+        cell *= 1.4
+
+
+def egl_available() -> bool:
+    try:
+        from vtkmodules.vtkRenderingOpenGL2 import vtkEGLRenderWindow  # noqa: F401
+    except ImportError:
+        return False
+    return True
+
+
+def vtk_polydata(points: np.ndarray, triangles: np.ndarray | None = None, lines: list | None = None):
+    """A vtkPolyData (PyPI wheel) of float64 ``points`` with triangles (m, 3) and/or polylines (a list
+    of int64 index arrays), copied from numpy."""
+    from vtkmodules.util.numpy_support import numpy_to_vtk, numpy_to_vtkIdTypeArray
+    from vtkmodules.vtkCommonCore import vtkPoints
+    from vtkmodules.vtkCommonDataModel import vtkCellArray, vtkPolyData
+
+    def cells(runs: list[np.ndarray]):
+        array = vtkCellArray()
+        offsets = np.concatenate([[0], np.cumsum([len(run) for run in runs])]).astype(np.int64)
+        array.SetData(numpy_to_vtkIdTypeArray(offsets, deep=True),
+                      numpy_to_vtkIdTypeArray(np.concatenate(runs).astype(np.int64), deep=True))
+        return array
+
+    pts = vtkPoints()
+    pts.SetData(numpy_to_vtk(np.ascontiguousarray(points, dtype=np.float64), deep=True))
+    poly = vtkPolyData()
+    poly.SetPoints(pts)
+    if triangles is not None:
+        poly.SetPolys(cells(list(np.asarray(triangles, dtype=np.int64))))
+    if lines:
+        poly.SetLines(cells([np.asarray(run, dtype=np.int64) for run in lines]))
+    return poly
+
+
+def render_png(renderer, size, path: Path, centre: np.ndarray, extent: float, azimuth: float,
+               elevation: float) -> None:
+    """Render ``renderer`` offscreen (EGL) at ``size`` pixels, the camera on ``centre`` from
+    ``azimuth`` / ``elevation`` degrees (z up), and write it to the PNG ``path`` (temporary name,
+    then renamed)."""
+    from vtkmodules.vtkIOImage import vtkPNGWriter
+    from vtkmodules.vtkRenderingCore import vtkWindowToImageFilter
+    from vtkmodules.vtkRenderingOpenGL2 import vtkEGLRenderWindow
+
+    renderer.SetBackground(1, 1, 1)
+    window = vtkEGLRenderWindow()
+    window.SetOffScreenRendering(1)
+    window.SetSize(*size)
+    window.AddRenderer(renderer)
+    camera = renderer.GetActiveCamera()
+    camera.SetFocalPoint(*centre)
+    camera.SetPosition(*(centre + view_direction(azimuth, elevation) * (extent + 1)))
+    camera.SetViewUp(0, 0, 1)
+    renderer.ResetCamera()
+    window.Render()
+    grab = vtkWindowToImageFilter()
+    grab.SetInput(window)
+    grab.Update()
+    tmp = temporary_png(path)
+    writer = vtkPNGWriter()
+    writer.SetFileName(str(tmp))
+    writer.SetInputConnection(grab.GetOutputPort())
+    writer.Write()
+    window.Finalize()
+    if not tmp.is_file():
+        raise OSError(f"VTK did not write {tmp}")
+    os.replace(tmp, path)
+
+
+def save_png(fig, path: Path, dpi: int, **options) -> None:
+    """Save the matplotlib figure ``fig`` to the PNG ``path`` (temporary name, then renamed) and close it."""
+    import matplotlib.pyplot as plt
+
+    try:
+        tmp = temporary_png(path)
+        fig.savefig(tmp, dpi=dpi, **options)
+        os.replace(tmp, path)
+    finally:
+        plt.close(fig)
