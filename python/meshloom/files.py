@@ -10,7 +10,7 @@ from pathlib import Path
 
 from ._core import InputError
 
-__all__ = ["atomic_write", "read_bytes"]
+__all__ = ["atomic_write", "read_bytes", "write_text"]
 
 
 def read_bytes(path, what: str) -> bytes:
@@ -50,3 +50,10 @@ def atomic_write(path, binary: bool = True):
         with contextlib.suppress(OSError):
             os.unlink(tmp)
         raise
+
+
+def write_text(path, text: str) -> Path:
+    """Write ``text`` (UTF-8) to ``path`` through atomic_write; returns the path."""
+    with atomic_write(path, binary=False) as fh:
+        fh.write(text)
+    return Path(path)

@@ -23,6 +23,7 @@ from ..examples import hyperbolic as hx
 from ..examples import successive_layers as layer_examples
 from ..examples import tfi as tfi_examples
 from ..examples.phantoms import make_phantom
+from ..files import write_text
 from ..io.surfaces import write_surface
 from ..plot.grids import plot_cascade, plot_grids
 from ..plot.image import plot_mip, render_surface
@@ -87,7 +88,7 @@ def _write_example(folder: Path, name: str, grids: list, what: str, zoom=None, z
     if len(grids) > 1:
         mb = MultiBlockGrid(grids, find_connections(grids))
         lines += [f"\n{c.describe(grids)}: max gap {mb.mismatch(c):.3g}" for c in mb.connections]
-    (folder / f"{name}-quality.txt").write_text("\n".join(lines) + "\n")
+    write_text(folder / f"{name}-quality.txt", "\n".join(lines) + "\n")
     plot_grids(grids, folder / f"{name}.png", title=f"{name}: {what}")
     if zoom:
         plot_grids(grids, folder / f"{name}-{zoom_name}.png", zoom=zoom, max_lines=1000,
@@ -120,7 +121,7 @@ def _cut_cases(folder: Path) -> tuple[list[tuple], dict]:
                              zoom_title=f"the cut, lines turning {kink:.2f} deg across it")
         report = {"periodic_cut": periodic, "kink_at_cut_deg": kink, "median_turn_elsewhere_deg": typical,
                   **result.summary()}
-        (folder / f"{name}-report.json").write_text(json.dumps(report, indent=2) + "\n")
+        write_text(folder / f"{name}-report.json", json.dumps(report, indent=2) + "\n")
         rows.append(row[:4] + (time.perf_counter() - start, what))
         print(f"  {name:20s} {row[1]:>9,} points  {row[2]} folded  lines turn {kink:.2f} deg across the cut, "
               f"{typical:.2f} deg elsewhere")
@@ -178,7 +179,7 @@ def _cfd_cases(folder: Path) -> list[tuple]:
         io.write_plot3d(folder / f"{name}.x", blocks, ascii=False)
         io.write_cgns(folder / f"{name}.cgns", result.multiblock())
         report = result.report()
-        (folder / f"{name}-report.json").write_text(json.dumps(report, indent=2, default=float) + "\n")
+        write_text(folder / f"{name}-report.json", json.dumps(report, indent=2, default=float) + "\n")
         plot_grids(blocks, folder / f"{name}.png", title=f"{name}: {what}")
         plot_grids(blocks, folder / f"{name}-wall.png", zoom=zoom, title=f"{name}: near the wall")
         if name in BOUNDARY_LAYER_ZOOMS:  # the first cells themselves: every grid line, a few hundred first cells wide
@@ -212,7 +213,7 @@ def _cfd_cases(folder: Path) -> list[tuple]:
         io.write_plot3d(folder / f"{name}.x", blocks, ascii=False)
         io.write_cgns(folder / f"{name}.cgns", cascade.multiblock)
         creport = cascade.report()
-        (folder / f"{name}-report.json").write_text(json.dumps(creport, indent=2, default=float) + "\n")
+        write_text(folder / f"{name}-report.json", json.dumps(creport, indent=2, default=float) + "\n")
         angles = (f"stagger {cascade.stagger:g} deg" if "stagger" in options else
                   f"inlet {cascade.inlet_angle:g} deg, outlet {cascade.outlet_angle:g} deg")
         plot_cascade(cascade, folder / f"{name}.png",
@@ -273,8 +274,8 @@ def _vessel_cases(folder: Path) -> list[tuple]:
         plot_mip(phantom.volume, folder / f"{name}-mip.png", mask=result.mask)
         render_surface(result.surface, folder / f"{name}.png")
         report = result.report()
-        (folder / f"{name}-report.json").write_text(json.dumps(report, indent=2, default=float) + "\n")
-        (folder / f"{name}-report.txt").write_text(str(result) + "\n")
+        write_text(folder / f"{name}-report.json", json.dumps(report, indent=2, default=float) + "\n")
+        write_text(folder / f"{name}-report.txt", str(result) + "\n")
         rows.append((name, report["triangles"], report["genus"], report["distance_to_truth"]["rms_voxel"],
                      report["loops"]["loops_cut"], time.perf_counter() - start, what))
         print(f"  {name:20s} {report['triangles']:>9,} triangles  genus {report['genus']}  "
@@ -326,6 +327,6 @@ def run_demo(folder: Path) -> Path:
                 "NAME.vtp / NAME.stl (the surface), NAME-mip.png (maximum-intensity projection with the segmentation "
                 "outline), NAME.png (rendered surface), NAME-report.json / .txt (topology, loops cut, distance to the "
                 "exact surface)."]
-    (folder / "summary.md").write_text("\n".join(summary) + "\n")
+    write_text(folder / "summary.md", "\n".join(summary) + "\n")
     print(f"demo written to {folder.resolve()} (summary.md lists the cases)")
     return folder

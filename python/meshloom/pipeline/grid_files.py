@@ -15,6 +15,7 @@ from typing import Callable, Optional, Sequence, Union
 
 from .. import io
 from .._core import InputError, MeshingError
+from ..files import write_text
 from ..plot.grids import plot_grids
 from ..structured.elliptic import meetable_tolerance
 from ..structured.grid import StructuredGrid
@@ -104,7 +105,7 @@ def write_report(report: dict, grid_file) -> Path:
     """Write ``report`` as JSON to NAME-report.json beside the grid file NAME.ext; returns its path."""
     grid_file = Path(grid_file)
     path = grid_file.with_name(grid_file.stem + "-report.json")
-    path.write_text(json.dumps(report, indent=2) + "\n")
+    write_text(path, json.dumps(report, indent=2) + "\n")
     return path
 
 

@@ -10,6 +10,7 @@ from __future__ import annotations
 from pathlib import Path
 
 from .._core import InputError
+from ..files import write_text
 from ..plot.grids import plot_grids
 from ..structured.multiblock import MultiBlockGrid
 from .grid_files import GridRun, Say, quality_text, silent, write_grid_file
@@ -41,7 +42,7 @@ def write_job(grid: MultiBlockGrid, job: Job, fmt: str, *, folder=None, plot=Non
     text = quality_text(grid.blocks, target.name)
     for c in grid.connections:
         text += f"\n{c.describe(grid.blocks)}: max gap {grid.mismatch(c):.3g}"
-    report.write_text(text + "\n")
+    write_text(report, text + "\n")
     say(f"wrote {target} ({len(grid.blocks)} block(s), {len(grid.connections)} connection(s)) and {report}")
     pictures = []
     if job.output.get("plot") or plot:

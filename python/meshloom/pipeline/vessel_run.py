@@ -15,6 +15,7 @@ from pathlib import Path
 
 from .._core import InputError
 from ..examples.phantoms import PhantomTruth, read_truth, truth_path
+from ..files import write_text
 from ..image.volume import Volume
 from ..io.surfaces import SURFACE_EXTENSIONS, write_surface
 from ..io.volumes import volume_format, write_volume
@@ -105,7 +106,7 @@ def run_vessel(volume: Volume, seeds, files: VesselFiles, *, seeds_in: str = "ph
         render_surface(vessel.surface, files.picture)
         run.pictures = [files.mip, files.picture]
         report["pictures"] = [str(files.mip), str(files.picture)]
-    files.report.write_text(json.dumps(report, indent=2, default=float, allow_nan=False) + "\n")
+    write_text(files.report, json.dumps(report, indent=2, default=float, allow_nan=False) + "\n")
     say(str(vessel))
     say(f"wrote {files.surface} and {files.report}")
     return run
