@@ -64,7 +64,6 @@ def run_build(args) -> int:
     target = job_grid_file(job, args.output)
     fmt = output_format(target, args.format or job.output.get("format"), FORMATS)  # before the work
     grid = run_job(job)
-    output_format(target, fmt, FORMATS)  # its note once more, as the command has always printed it
     write_job(grid, job, fmt, folder=args.output, plot=args.plot, say=print)
     return 0
 
@@ -98,6 +97,5 @@ def run_example(args) -> int:
 
     fmt = output_format(args.output, args.format, FORMATS)  # before the work
     grid = ALL[args.name]()
-    output_format(args.output, fmt, FORMATS)  # its note once more, as the command has always printed it
     write_example(grid, args.output, fmt, plot=args.plot, say=print)
     return 0

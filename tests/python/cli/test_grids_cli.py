@@ -78,3 +78,8 @@ def test_build_honours_its_format_against_the_job_output_name(tmp_path, capsys):
     assert "note: writing channel.x as vtm" in capsys.readouterr().out
     assert (tmp_path / "channel.x").read_bytes()[:5] == b"<?xml"  # a VTK multiblock file, as asked
 
+
+def test_a_format_against_the_ending_is_noted_once(tmp_path, capsys):
+    assert main(["example", "two-ellipses", "-o", str(tmp_path / "e.x"), "--format", "vts"]) == 0
+    out = capsys.readouterr().out
+    assert out.count("note: writing e.x as vts") == 1
