@@ -1,18 +1,19 @@
 """Iso-surface benchmark (issue 4): meshloom's Marching Tetrahedra against vtkFlyingEdges3D (Debian
 VTK, through meshloom's backend call) and scikit-image's marching_cubes when it is installed, on
 the same 512 x 512 x 200 volume and iso-value, side by side in one run. Peak memory is the growth
-of the peak resident set during the call, measured in a fresh process, over the volume's bytes.
+of the peak resident set during the call over the resident set before it (memory.PeakGrowth: the
+high-water mark reset before the call), measured in a fresh process, over the volume's bytes.
 The implementations take turns (round-robin, three rounds, best of each), so that the load of a
 shared machine falls on all of them alike."""
 from __future__ import annotations
 
 import json
-import resource
 import subprocess
 import sys
 import time
 
 import numpy as np
+from memory import PeakGrowth
 
 SHAPE = (200, 512, 512)  # k, j, i
 SPACING = (0.7, 0.7, 1.25)
@@ -48,12 +49,11 @@ def call(impl: str, vol: np.ndarray):
 def child(impl: str, dtype: str) -> None:
     vol = volume(dtype)
     fn = call(impl, vol)
-    before = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss * 1024
-    start = time.perf_counter()
-    out = fn()
-    seconds = time.perf_counter() - start
-    peak = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss * 1024 - before
-    print(json.dumps({"seconds": seconds, "peak": peak, "bytes": vol.nbytes, "triangles": int(len(out[1]))}))
+    with PeakGrowth() as peak:
+        start = time.perf_counter()
+        out = fn()
+        seconds = time.perf_counter() - start
+    print(json.dumps({"seconds": seconds, "peak": peak.bytes, "bytes": vol.nbytes, "triangles": int(len(out[1]))}))
 
 
 def measure_all(cases: dict, repeats: int = 3) -> dict:

@@ -11,7 +11,6 @@ import importlib
 import json
 import os
 import platform
-import resource
 import subprocess
 import sys
 import time
@@ -53,6 +52,7 @@ def run_once(case: str, impl: str) -> dict:
     """One timed call in this process; returns seconds and the peak-RSS growth in bytes."""
     import meshloom.structured as ms
     import tfi_numpy
+    from memory import PeakGrowth
 
     if case == "tfi2d":
         args = boundary_2d(2001)
@@ -64,13 +64,12 @@ def run_once(case: str, impl: str) -> dict:
         call = (lambda: ms.tfi3d(**faces, progress=False).points) if impl == "meshloom" else \
             (lambda: tfi_numpy.tfi_3d(*(faces[k] for k in order)))
         out_bytes = 201 ** 3 * 3 * 8
-    before = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss * 1024
-    start = time.perf_counter()
-    result = call()
-    seconds = time.perf_counter() - start
-    peak = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss * 1024 - before
+    with PeakGrowth() as peak:
+        start = time.perf_counter()
+        result = call()
+        seconds = time.perf_counter() - start
     checksum = float(np.sum(result[::7, ::5]))
-    return {"seconds": seconds, "peak_bytes": peak, "output_bytes": out_bytes, "checksum": checksum}
+    return {"seconds": seconds, "peak_bytes": peak.bytes, "output_bytes": out_bytes, "checksum": checksum}
 
 
 def measure(case: str, impl: str, repeats: int) -> dict:
