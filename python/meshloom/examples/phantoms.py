@@ -37,36 +37,13 @@ from .._core import InputError
 from ..files import atomic_write, read_bytes
 from ..image.volume import Volume
 from ..io.volumes import volume_format, write_volume
+from .centerline_truth import nearest_round_cone, round_cone_distance
 
 __all__ = ["PhantomTruth", "Phantom", "make_phantom", "render_phantom", "phantom_geometry", "write_truth",
            "read_truth", "truth_path", "KINDS"]
 
 KINDS = ("tree", "tube", "torus", "kissing")
 KISSING_GAP = 0.1  # mm between the two crossing branches' surfaces
-
-
-# ------------------------------------------------------------------------------- signed distance
-
-def _round_cone_sdf(p, a, b, r1, r2):
-    """Exact signed distance from points ``p`` (..., 3) to round cones from sphere (a, r1) to
-    sphere (b, r2) (broadcasting; Quilez's closed form, one square root). Needs |a b| > |r1 - r2|."""
-    ba = b - a
-    l2 = np.einsum("...i,...i->...", ba, ba)
-    rr = r1 - r2
-    a2 = l2 - rr * rr
-    il2 = 1.0 / l2
-    pa = p - a
-    y = np.einsum("...i,...i->...", pa, ba)
-    z = y - l2
-    q = pa * l2[..., None] - ba * y[..., None]
-    x2 = np.einsum("...i,...i->...", q, q)
-    y2 = y * y * l2
-    z2 = z * z * l2
-    k = np.sign(rr) * rr * rr * x2
-    end = np.sqrt(x2 + z2) * il2 - r2
-    start = np.sqrt(x2 + y2) * il2 - r1
-    side = (np.sqrt(np.maximum(x2 * a2 * il2, 0.0)) + y * rr) * il2 - r1
-    return np.where(np.sign(z) * a2 * z2 > k, end, np.where(np.sign(y) * a2 * y2 < k, start, side))
 
 
 @dataclass
@@ -102,6 +79,11 @@ class PhantomTruth:
         if np.any(self.branches[:, 1] - self.branches[:, 0] < 2) or self.branches.min() < 0 \
                 or self.branches.max() > len(self.points):
             raise InputError("every truth branch needs a run of at least 2 points inside the point array")
+        for n, p in enumerate(self.parent):
+            if p < -1 or p >= nb or p == n:
+                raise InputError(f"truth branch {n} has parent {p}: -1 for a root, else another branch")
+            if p >= 0 and not np.array_equal(self.points[self.branches[n, 0]], self.points[self.branches[p, 1] - 1]):
+                raise InputError(f"truth branch {n} does not start at the last point of its parent branch {p}")
         a, b, ra, rb, _ = self.segments()
         if np.any(np.linalg.norm(b - a, axis=1) <= np.abs(ra - rb)):
             raise InputError("a truth segment is shorter than its change of radius (one sphere inside the other)")
@@ -130,21 +112,7 @@ class PhantomTruth:
         p = real_array(points, "points", last=(3,))
         flat = p.reshape(-1, 3)
         a, b, ra, rb, _ = self.segments(branches)
-        out = np.empty(len(flat))
-        # Prune per chunk: |p - a| - ra bounds each point's distance from above, the segment's
-        # bounding sphere from below; a segment below no point's upper bound cannot be the nearest.
-        centre = (a + b) / 2
-        reach = np.linalg.norm(b - a, axis=1) / 2 + np.maximum(ra, rb)
-        chunk = 2048
-        for s in range(0, len(flat), chunk):
-            block = flat[s:s + chunk]
-            upper = (np.linalg.norm(block[:, None] - a[None], axis=2) - ra).min(axis=1)
-            lower = np.linalg.norm(block[:, None] - centre[None], axis=2) - reach
-            need = np.flatnonzero((lower <= upper[:, None]).any(axis=0))
-            for t in range(0, len(need), 64):
-                use = need[t:t + 64]
-                d = _round_cone_sdf(block[:, None], a[use][None], b[use][None], ra[use][None], rb[use][None]).min(axis=1)
-                out[s:s + chunk] = d if t == 0 else np.minimum(out[s:s + chunk], d)
+        out, _ = nearest_round_cone(flat, a, b, ra, rb)
         return out.reshape(p.shape[:-1])
 
     def cycles(self) -> int:
@@ -298,14 +266,14 @@ def _tree(lo, hi, rng, generations: int, root_radius: float, voxel: float, min_r
                     continue
                 if others is not None:
                     a, b, ra, rb, related = others
-                    dist = _round_cone_sdf(q, a, b, ra, rb)
+                    dist = round_cone_distance(q, a, b, ra, rb)
                     if np.any((dist < r_n + clearance) & ~(related & (s < near))):
                         continue
                 back = len(pts) - int(math.ceil(5 * r / ds)) - 1  # own segments far enough back
                 if back > 0:
                     own = np.array(pts[:back + 1])
                     radii = np.array(rad[:back + 1])
-                    if np.any(_round_cone_sdf(q, own[:-1], own[1:], radii[:-1], radii[1:]) < r_n + clearance):
+                    if np.any(round_cone_distance(q, own[:-1], own[1:], radii[:-1], radii[1:]) < r_n + clearance):
                         continue
                 break
             else:
@@ -509,7 +477,7 @@ def _coverage(truth: PhantomTruth, image: np.ndarray, spacing, origin, n: int) -
             (i0, j0, kk0), (i1, j1, kk1) = lo_i[s], hi_i[s]
             kk0, kk1 = max(kk0, k0), min(kk1, k1)
             p = _grid_points(origin, spacing, i0, i1, j0, j1, kk0, kk1)
-            d = _round_cone_sdf(p, a[s], b[s], ra[s], rb[s]).astype(np.float32)
+            d = round_cone_distance(p, a[s], b[s], ra[s], rb[s]).astype(np.float32)
             view = sdf[kk0 - k0:kk1 - k0, j0:j1, i0:i1]
             np.minimum(view, d, out=view)
             boxes.append((s, i0, i1, j0, j1, kk0, kk1))
@@ -530,7 +498,7 @@ def _coverage(truth: PhantomTruth, image: np.ndarray, spacing, origin, n: int) -
             ijk = np.stack([where[2] + i0, where[1] + j0, where[0] + kk0], axis=1)
             centres = origin + ijk * spacing
             p = centres[:, None, :] + offsets[None]
-            d = _round_cone_sdf(p, a[s], b[s], ra[s], rb[s]).astype(np.float32)
+            d = round_cone_distance(p, a[s], b[s], ra[s], rb[s]).astype(np.float32)
             rows = ids[where]
             np.minimum(sub[rows], d, out=d)
             sub[rows] = d

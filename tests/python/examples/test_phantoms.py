@@ -61,6 +61,24 @@ def test_signed_distance_is_exact_for_a_tube():
     np.testing.assert_allclose(np.linalg.norm(grad, axis=1), 1.0, atol=1e-4)
 
 
+def test_signed_distance_at_the_axis_points_themselves():
+    # a query on a segment's first point sits exactly on the pruning bound: its cone must still count
+    truth = phantom_geometry("tree", (64, 64, 48), (0.5, 0.5, 0.6), seed=2)
+    np.testing.assert_allclose(truth.signed_distance(truth.points[:1]), -truth.radius[:1], atol=1e-12)
+    inside = truth.signed_distance(truth.points)
+    assert np.all(inside <= -truth.radius + 1e-12) and np.all(np.isfinite(inside))
+
+
+def test_truth_checks_its_parents():
+    truth = phantom_geometry("kissing", (64, 64, 48), (0.5, 0.5, 0.6))
+    with pytest.raises(meshloom.InputError, match="branch 1 has parent 5"):
+        PhantomTruth(truth.points, truth.radius, truth.branches, [-1, 5, 0], truth.closed)
+    moved = truth.points.copy()
+    moved[truth.branches[2, 0]] += 0.1
+    with pytest.raises(meshloom.InputError, match="branch 2 does not start at the last point of its parent branch 0"):
+        PhantomTruth(moved, truth.radius, truth.branches, truth.parent, truth.closed)
+
+
 def test_tapered_round_cones_match_the_union_of_spheres_outside():
     truth = phantom_geometry("tree", (64, 64, 48), (0.5, 0.5, 0.6), seed=2)
     a, b, ra, rb, _ = truth.segments()
