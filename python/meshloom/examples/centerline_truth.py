@@ -1,11 +1,38 @@
-"""Round cones, the parts of a phantom's vessels: the exact signed distance to one and the nearest
-of many, pruned. Home of the truth measures for centerlines (issue 15) next."""
+"""The exact centerlines of a phantom and the measures that score extracted centerlines against them.
+
+A phantom's vessels are round cones (tapered capsules) between consecutive axis points, so its
+axes are exactly the polylines of its PhantomTruth (meshloom.examples.phantoms) and its radius at an
+axis point is the radius of the ball centred there. Each measure is a PhantomTruth method
+(``truth.centerline_tree()``, ``truth.axis_distance(points)``, ``truth.branch_points()``); this
+module holds them, as functions of a truth, with the round-cone distance they rest on:
+
+- ``centerline_tree(truth)``: the axes as a meshloom.centerline.CenterlineTree. The truth repeats a
+  branch point at the start of each daughter's run; the tree keeps it once (the daughters' runs start
+  at their parent's last index) with the parent's radius there. ``tree_index(truth)`` maps truth
+  point indices to tree point indices.
+- ``axis_distance(truth, points)``: for each query point the distance to the nearest true axis, the
+  true radius there, the branch and the arc position along it, and whether it lies away from branch
+  points, ends and aneurysm sacs (where the issue's accuracy targets are measured).
+- ``branch_points(truth)``: the true branch points with the unit directions of the parent and the
+  daughters there and the angles between them.
+
+All lengths are mm, angles degrees; everything is numpy, vectorised over the query points.
+"""
 from __future__ import annotations
+
+from dataclasses import dataclass
 
 import numpy as np
 
-__all__ = ["nearest_round_cone", "round_cone_distance"]
+from .._arrays import non_negative_number, positive_number, real_array
+from .._core import InputError
+from ..centerline.tree import CenterlineTree
 
+__all__ = ["AxisDistance", "TrueBranchPoint", "axis_distance", "branch_points", "centerline_tree", "end_points",
+           "nearest_round_cone", "round_cone_distance", "tree_index"]
+
+
+# ------------------------------------------------------------------------------- round cones
 
 def round_cone_distance(p, a, b, r1, r2):
     """Exact signed distance from points ``p`` (..., 3) to round cones from sphere (a, r1) to
@@ -64,3 +91,179 @@ def nearest_round_cone(points, a, b, ra, rb) -> tuple[np.ndarray, np.ndarray]:
         distance[s:s + chunk] = best
         index[s:s + chunk] = which
     return distance, index
+
+
+# --------------------------------------------------------------------------- the tree of axes
+
+def tree_index(truth) -> np.ndarray:
+    """int64 (n,): the index in ``centerline_tree(truth)`` of each truth point. A daughter's first
+    point (the truth's copy of the branch point) maps to its parent's last point; the others keep
+    their order."""
+    n = len(truth.points)
+    keep = np.ones(n, dtype=bool)
+    starts = truth.branches[truth.parent >= 0, 0]
+    keep[starts] = False
+    index = np.cumsum(keep) - 1
+    for b in np.flatnonzero(truth.parent >= 0):
+        index[truth.branches[b, 0]] = index[truth.branches[truth.parent[b], 1] - 1]
+    return index
+
+
+def centerline_tree(truth) -> CenterlineTree:
+    """The exact axes as a CenterlineTree: the truth's points without the daughters' copies of
+    their branch points (the daughters' runs start at their parent's last index, which keeps the
+    parent's radius), the same branches and parents. InputError for a closed ring (the torus): a
+    ring is not a tree."""
+    if np.any(truth.closed):
+        raise InputError(f"a {truth.kind} phantom has a closed ring (branch "
+                         f"{int(np.flatnonzero(truth.closed)[0])}): its axes are not a centerline tree")
+    index = tree_index(truth)
+    keep = np.ones(len(truth.points), dtype=bool)
+    keep[truth.branches[truth.parent >= 0, 0]] = False
+    branches = [index[start:stop] for start, stop in truth.branches]
+    return CenterlineTree(truth.points[keep], truth.radius[keep], branches, truth.parent.copy(),
+                          info={"source": "phantom truth", "kind": truth.kind})
+
+
+def end_points(truth) -> tuple[np.ndarray, np.ndarray]:
+    """(positions (k, 3), radii (k,)) of the vessel ends: each root's first point, then the last
+    point of each branch without daughters (a closed ring has none)."""
+    has_daughter = np.zeros(len(truth.branches), dtype=bool)
+    has_daughter[truth.parent[truth.parent >= 0]] = True
+    open_ = ~truth.closed
+    ends = np.concatenate([truth.branches[(truth.parent < 0) & open_, 0],
+                           truth.branches[~has_daughter & open_, 1] - 1])
+    return truth.points[ends], truth.radius[ends]
+
+
+def _junctions(truth) -> tuple[np.ndarray, np.ndarray]:
+    """(positions (k, 3), radii (k,)) of the branch points; the radius is the largest of the
+    vessels meeting there (the parent's and each daughter's at that point)."""
+    parents = np.unique(truth.parent[truth.parent >= 0])
+    last = truth.branches[parents, 1] - 1
+    radius = truth.radius[last].copy()
+    for n, p in enumerate(parents):
+        radius[n] = max(radius[n], truth.radius[truth.branches[truth.parent == p, 0]].max())
+    return truth.points[last], radius
+
+
+# --------------------------------------------------------------------------- distance to the axes
+
+@dataclass
+class AxisDistance:
+    """The nearest true axis point of each query point (arrays shaped like the queries).
+
+    ``distance`` mm from the query to the axis; ``radius`` mm, the true radius at the nearest axis
+    point ``foot`` (the ball of the round cones centred there); ``section_radius`` mm, the radius of
+    the vessel's cross-section perpendicular to the axis there (radius / sqrt(1 - slope^2) for a
+    radius that changes by ``slope`` mm per mm of axis: equal to ``radius`` where it is constant);
+    ``branch`` the truth branch and ``arc`` mm the position along it from its first point; ``away``
+    True where the foot is away from branch points, ends and aneurysm sacs (see axis_distance)."""
+
+    distance: np.ndarray
+    radius: np.ndarray
+    section_radius: np.ndarray
+    branch: np.ndarray
+    arc: np.ndarray
+    foot: np.ndarray
+    away: np.ndarray
+
+
+def axis_distance(truth, points, branch_radii: float = 2.0, end_radii: float = 1.0,
+                  sac_radii: float = 1.0) -> AxisDistance:
+    """Distance from ``points`` (..., 3) mm to the true axes, with the radius, branch and arc
+    position at the nearest axis point (AxisDistance). ``away`` excludes the feet within
+    ``branch_radii`` x the largest radius meeting at a branch point of it, within ``end_radii`` x the
+    end radius of a vessel end, and those whose ball of ``sac_radii`` x the local radius reaches into an
+    aneurysm sac (its surface deforms the cross-section there): the issue's accuracy is measured
+    "away from branch points and ends" (defaults 2 radii and 1 radius)."""
+    branch_radii = non_negative_number(branch_radii, "branch_radii")
+    end_radii = non_negative_number(end_radii, "end_radii")
+    sac_radii = non_negative_number(sac_radii, "sac_radii")
+    p = real_array(points, "points", last=(3,))
+    flat = p.reshape(-1, 3)
+    a, b, ra, rb, owner = truth.segments()
+    ab = b - a
+    length = np.linalg.norm(ab, axis=1)
+    before = np.cumsum(length) - length
+    arc0 = before - before[np.searchsorted(owner, owner)]  # arc at each segment's start, within its branch
+    zero = np.zeros(len(a))
+    _, s = nearest_round_cone(flat, a, b, zero, zero)
+    t = np.clip(np.einsum("ni,ni->n", flat - a[s], ab[s]) / length[s] ** 2, 0.0, 1.0)
+    foot = a[s] + t[:, None] * ab[s]
+    radius = ra[s] + t * (rb[s] - ra[s])
+    slope = (rb[s] - ra[s]) / length[s]
+    away = np.ones(len(flat), dtype=bool)
+    for centres, radii, factor in (_junctions(truth) + (branch_radii,), end_points(truth) + (end_radii,)):
+        if len(centres):
+            near = np.linalg.norm(foot[:, None] - centres[None], axis=2) < factor * radii[None]
+            away &= ~near.any(axis=1)
+    for sac in truth.sacs:
+        away &= sac.signed_distance(foot) >= sac_radii * radius
+    shape = p.shape[:-1]
+    return AxisDistance(np.linalg.norm(flat - foot, axis=1).reshape(shape), radius.reshape(shape),
+                        (radius / np.sqrt(1 - slope ** 2)).reshape(shape), owner[s].reshape(shape),
+                        (arc0[s] + t * length[s]).reshape(shape), foot.reshape(shape + (3,)), away.reshape(shape))
+
+
+# ------------------------------------------------------------------------------ branch points
+
+@dataclass(frozen=True, eq=False)
+class TrueBranchPoint:
+    """A true branch point: ``point`` its index in centerline_tree() (the shared point of the
+    branches), ``position`` (3,) mm, ``radius`` mm the parent's there, ``parent`` and ``daughters``
+    the truth branches; ``parent_direction`` (3,) the parent's unit direction arriving (along the
+    flow, toward the point) and ``daughter_directions`` (k, 3) the daughters' leaving it;
+    ``daughter_angles`` (k, k) degrees between daughters; ``parent_angles`` (k,) degrees between
+    each daughter and the parent's direction (0: straight on)."""
+
+    point: int
+    position: np.ndarray
+    radius: float
+    parent: int
+    daughters: tuple[int, ...]
+    parent_direction: np.ndarray
+    daughter_directions: np.ndarray
+    daughter_angles: np.ndarray
+    parent_angles: np.ndarray
+
+
+def _angle(u, v):
+    """Degrees between unit vectors (broadcasting), accurate at any angle (atan2 of |u x v|, u . v)."""
+    return np.degrees(np.arctan2(np.linalg.norm(np.cross(u, v), axis=-1), np.einsum("...i,...i->...", u, v)))
+
+
+def _direction(line, fit_length):
+    """Unit vector from ``line[0]`` to the point ``fit_length`` mm along the polyline (the end if it
+    is shorter); None: to ``line[1]`` (the tangent)."""
+    if fit_length is None:
+        target = line[1]
+    else:
+        arc = np.concatenate([[0.0], np.cumsum(np.linalg.norm(np.diff(line, axis=0), axis=1))])
+        s = min(fit_length, arc[-1])
+        k = min(int(np.searchsorted(arc, s, side="right")), len(line) - 1)
+        w = (s - arc[k - 1]) / (arc[k] - arc[k - 1])
+        target = line[k - 1] + w * (line[k] - line[k - 1])
+    v = target - line[0]
+    return v / np.linalg.norm(v)
+
+
+def branch_points(truth, fit_length: float | None = None) -> tuple[TrueBranchPoint, ...]:
+    """The true branch points (one per branch with daughters, ordered by that branch), each with
+    the directions of its branches and their angles (TrueBranchPoint). ``fit_length`` None: the
+    directions are the axes' tangents at the point (exact for every kind: the polylines are the
+    axes); a length in mm: the chords from the point to the axis points that far along each branch,
+    as direction vectors fitted over a stated length past the bifurcation measure them."""
+    if fit_length is not None:
+        fit_length = positive_number(fit_length, "fit_length")
+    index = tree_index(truth)
+    out = []
+    for p in np.unique(truth.parent[truth.parent >= 0]):
+        start, stop = truth.branches[p]
+        daughters = tuple(int(d) for d in np.flatnonzero(truth.parent == p))
+        incoming = -_direction(truth.points[start:stop][::-1], fit_length)
+        leaving = np.array([_direction(truth.points[slice(*truth.branches[d])], fit_length) for d in daughters])
+        out.append(TrueBranchPoint(int(index[stop - 1]), truth.points[stop - 1].copy(), float(truth.radius[stop - 1]),
+                                   int(p), daughters, incoming, leaving,
+                                   _angle(leaving[:, None], leaving[None]), _angle(incoming[None], leaving)))
+    return tuple(out)

@@ -147,6 +147,33 @@ def test_kissing_branches_are_separate_by_a_third_of_a_voxel():
     assert 0.1 / 0.3 == pytest.approx(1 / 3)  # a third of the 0.3 mm voxel
 
 
+def test_straight_tube_is_a_capsule_of_the_curved_tubes_length():
+    curved = phantom_geometry("tube", (60, 60, 50), (0.7, 0.7, 1.25))
+    straight = phantom_geometry("tube", (60, 60, 50), (0.7, 0.7, 1.25), arc=0)
+    a, b = straight.points[0], straight.points[-1]
+    assert np.linalg.norm(b - a) == pytest.approx(curved.info["length_mm"], rel=1e-12)
+    assert straight.info["volume_mm3"] == pytest.approx(curved.info["volume_mm3"], rel=1e-12)
+    r = straight.info["radius_mm"]
+    rng = np.random.default_rng(0)
+    p = a + rng.uniform(-0.1, 1.1, (2000, 1)) * (b - a) + rng.normal(0, r, (2000, 3))
+    np.testing.assert_allclose(straight.signed_distance(p), segment_distance(p, a[None], b[None])[:, 0] - r, atol=1e-12)
+    assert phantom_geometry("tube", (60, 60, 50), (0.7, 0.7, 1.25), arc=120).info == curved.info
+
+
+def test_tree_with_vessels_from_2_to_12_voxels_across():
+    spacing = (0.3, 0.3, 0.4)
+    truth = phantom_geometry("tree", (128, 128, 96), spacing, seed=1, diameters=(2, 12))
+    across = 2 * truth.radius / max(spacing)  # voxels of the coarsest spacing
+    assert across.max() == pytest.approx(12, rel=1e-12) and 2 - 1e-12 <= across.min() < 2.1
+    assert len(truth.branches) >= 7 and truth.cycles() == 0
+    assert truth.info["diameters_voxels"] == [2, 12]
+    for n, (start, stop) in enumerate(truth.branches):
+        assert np.all(np.diff(truth.radius[start:stop]) <= 0)
+        if truth.parent[n] >= 0:
+            assert truth.radius[start] < truth.radius[truth.branches[truth.parent[n], 1] - 1]
+    truth.centerline_tree()
+
+
 # ------------------------------------------------------------------------------------ the image
 
 def test_thresholded_tube_matches_the_analytic_volume():
@@ -211,6 +238,8 @@ def test_phantom_files_and_truth_round_trip(tmp_path):
 def test_bad_phantom_input(tmp_path):
     with pytest.raises(meshloom.InputError, match="unknown phantom kind 'liver'"):
         make_phantom("liver")
+    with pytest.raises(meshloom.InputError, match="phantom kind 'torus' has no parameter 'angle'"):
+        make_phantom("torus", (32, 32, 32), angle=30)
     with pytest.raises(meshloom.InputError, match="too small"):
         make_phantom("tree", (8, 64, 64))
     with pytest.raises(meshloom.InputError, match="spacing"):
