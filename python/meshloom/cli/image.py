@@ -17,10 +17,15 @@ def add_commands(sub) -> None:
                                    "radii, branches; the exact signed distance follows from them) as "
                                    "<name>.truth.json beside it. Lengths are in mm; intensities run from 0 "
                                    "(background) to 1 (vessel).")
-    p.add_argument("--kind", default="tree", choices=["tree", "tube", "torus", "kissing"],
+    p.add_argument("--kind", default="tree",
+                   choices=["tree", "tube", "torus", "kissing", "y", "trifurcation", "tapered", "aneurysm"],
                    help="tree: tapered, curved, bifurcating tubes over several generations (default); tube: one "
                         "curved tube of constant radius; torus: a ring (genus 1); kissing: two branches crossing "
-                        "0.1 mm apart (a loop in the image, none in the truth)")
+                        "0.1 mm apart (a loop in the image, none in the truth); y: a Y bifurcation, daughters 60 "
+                        "degrees apart with Murray's-law radii; trifurcation: three daughters 60 degrees apart; "
+                        "tapered: a straight tube whose radius halves linearly; aneurysm: a saccular aneurysm (a "
+                        "sphere) on the apex of a Y bifurcation of 120 degrees. Their other parameters (angles, "
+                        "radii, taper, sac) are set from Python: meshloom.examples.phantoms.make_phantom")
     p.add_argument("--shape", nargs=3, type=int, default=[256, 256, 160], metavar=("NX", "NY", "NZ"),
                    help="voxels along x, y, z (i, j, k) [256 256 160]")
     p.add_argument("--spacing", nargs=3, type=float, default=[0.3, 0.3, 0.4], metavar=("SX", "SY", "SZ"),
@@ -32,8 +37,9 @@ def add_commands(sub) -> None:
                    help="brightest background blob as a fraction of the contrast, below 1; 0 for none [0.3]")
     p.add_argument("--generations", type=int, default=5, help="tree: branching generations [5]")
     p.add_argument("--radius", type=float,
-                   help="mm: root radius of a tree, radius of the tube, minor radius of the torus "
-                        "(default: a fraction of the box)")
+                   help="mm: root radius of a tree, radius of the tube, minor radius of the torus, parent radius "
+                        "of a y, trifurcation or aneurysm, starting radius of the tapered tube (default: a fraction "
+                        "of the box)")
     p.add_argument("--seed", type=int, default=0, help="random seed: the same seed gives the same phantom [0]")
     p.add_argument("-o", "--output", required=True,
                    help="image file (.nii.gz, .nii, .nrrd, .nhdr, .mha, .mhd, .vti, .npy, .npz)")

@@ -252,3 +252,13 @@ def test_bad_parameters_name_the_problem():
     for args, kwargs, message in cases:
         with pytest.raises(meshloom.InputError, match=message):
             phantom_geometry(*args, SHAPE, SPACING, **kwargs)
+
+
+def test_the_phantom_command_makes_every_kind(tmp_path, capsys):
+    from meshloom.cli import main
+
+    for kind in KINDS:
+        assert main(["phantom", "--kind", kind, "--shape", "48", "44", "40", "--spacing", "0.4", "0.45", "0.5",
+                     "-o", str(tmp_path / f"{kind}.nii.gz")]) == 0
+        assert read_truth(tmp_path / f"{kind}.truth.json").kind == kind
+    assert "seed point in the root vessel" in capsys.readouterr().out
