@@ -637,7 +637,7 @@ def _bifurcation(kind, lo, hi, voxel, r0, radii, angle, tilt, sac=None):
     built, sacs, scale, shift = _fit(kind, lambda s: (_junction(s * parent_length, [s * length] * 2, directions,
                                                                 (r0, r1, r2), voxel), sacs),
                                      shortest, lo, hi, 3 * voxel)
-    info = {"angle_degrees": angle, "daughter_angles_degrees": [math.degrees(b1), math.degrees(b2)],
+    info = {"angle_degrees": angle, "parent_angles_degrees": [math.degrees(b1), math.degrees(b2)],
             "radii_mm": [r0, r1, r2], "tilt_degrees": tilt,
             "lengths_mm": [scale * parent_length, scale * length, scale * length], "branch_point_mm": shift.tolist()}
     if not sacs:
@@ -674,7 +674,7 @@ def _trifurcation(lo, hi, voxel, r0, radii, angle, tilt):
     built, _, scale, shift = _fit("trifurcation", lambda s: (_junction(s * parent_length, [s * length] * 3, directions,
                                                                        (r0,) + tuple(radii), voxel), []),
                                   shortest, lo, hi, 3 * voxel)
-    return built.truth("trifurcation", {"angle_degrees": angle, "daughter_angles_degrees": [math.degrees(b)] * 3,
+    return built.truth("trifurcation", {"angle_degrees": angle, "parent_angles_degrees": [math.degrees(b)] * 3,
                                         "radii_mm": [r0, *radii], "tilt_degrees": tilt,
                                         "lengths_mm": [scale * parent_length] + [scale * length] * 3,
                                         "branch_point_mm": shift.tolist()})

@@ -121,6 +121,7 @@ def test_y_angle_and_murray_radii(angle_deg, asymmetry):
     b1, b2 = np.radians(bp.parent_angles)
     assert np.degrees(b1 + b2) == pytest.approx(angle_deg, abs=1e-9)  # planar: the parent lies between them
     assert r1 ** 2 * math.sin(b1) == pytest.approx(r2 ** 2 * math.sin(b2), rel=1e-9)
+    np.testing.assert_allclose(truth.info["parent_angles_degrees"], bp.parent_angles, atol=1e-9)
     for n in range(3):  # straight branches of constant radius
         line = truth.points[slice(*truth.branches[n])]
         assert np.ptp(truth.radius[slice(*truth.branches[n])]) == 0
