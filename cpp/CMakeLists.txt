@@ -52,6 +52,7 @@ add_library(meshloom SHARED
   src/image/fuzzy_connectedness.cpp
   src/image/contour_volume.cpp
   src/centerline/tree.cpp
+  src/centerline/reconstruct.cpp src/centerline/tube_primitives.cpp src/centerline/blockwise_contour.cpp
   src/surface/delaunay_2d.cpp
   src/volume/tetrahedralize_box.cpp
   src/io/cgns.cpp
