@@ -14,6 +14,10 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from .._core import centerline as _centerline
+from ..progress import ProgressArg
+from ..surface.triangle_surface import TriangleSurface
+from .reconstruct import MAX_EVALUATIONS, Bifurcation, SegmentTable
+from .reconstruct import bifurcations as _bifurcations, reconstruct as _reconstruct, segments as _segments
 
 __all__ = ["BranchPoint", "CenterlineTree"]
 
@@ -73,6 +77,22 @@ class CenterlineTree:
     def branch_radii(self) -> list[np.ndarray]:
         """Each branch's radii, float64 (m,), in branch order."""
         return [self.radius[b] for b in self.branches]
+
+    def segments(self) -> SegmentTable:
+        """The segment table: per branch its length, tortuosity, radii, volume and lateral area
+        (meshloom.centerline.reconstruct.segments)."""
+        return _segments(self)
+
+    def bifurcations(self, fit_from: float = 1.0, fit_to: float = 3.0) -> list[Bifurcation]:
+        """Per branch point the fitted directions and the angles between them, degrees
+        (meshloom.centerline.reconstruct.bifurcations)."""
+        return _bifurcations(self, fit_from, fit_to)
+
+    def reconstruct(self, resolution: float | None = None, *, ends: str = "flat",
+                    max_evaluations: float = MAX_EVALUATIONS, progress: ProgressArg = None) -> TriangleSurface:
+        """The tree's truncated cones as one closed, 2-manifold, outward surface, mm
+        (meshloom.centerline.reconstruct.reconstruct)."""
+        return _reconstruct(self, resolution, ends=ends, max_evaluations=max_evaluations, progress=progress)
 
     def __repr__(self) -> str:
         return (f"CenterlineTree({len(self.points)} points, {len(self.branches)} branches, "
