@@ -8,6 +8,13 @@ import numpy as np
 from .._core import InputError
 
 
+def require_surface(value, name: str = "surface") -> "TriangleSurface":
+    """``value`` itself when it is a TriangleSurface, else an InputError naming ``name``."""
+    if not isinstance(value, TriangleSurface):
+        raise InputError(f"{name} must be a meshloom.surface.TriangleSurface, got {type(value).__name__}")
+    return value
+
+
 @dataclass
 class TriangleSurface:
     points: np.ndarray
@@ -29,8 +36,9 @@ class TriangleSurface:
         """Undirected edges (E, 2) and how many triangles use each."""
         directed = np.concatenate([self.triangles[:, [0, 1]], self.triangles[:, [1, 2]], self.triangles[:, [2, 0]]])
         undirected = np.sort(directed, axis=1)
-        unique, counts = np.unique(undirected, axis=0, return_counts=True)
-        return unique, counts
+        n = max(len(self.points), 1)
+        keys, counts = np.unique(undirected[:, 0] * n + undirected[:, 1], return_counts=True)  # 1-D: faster
+        return np.stack([keys // n, keys % n], axis=1), counts
 
     def is_closed_manifold(self) -> bool:
         """Every edge is shared by exactly two triangles."""
@@ -56,6 +64,17 @@ class TriangleSurface:
         """Signed enclosed volume (positive when the triangles face outward), mm^3."""
         a, b, c = (self.points[self.triangles[:, m]] for m in range(3))
         return float(np.einsum("ij,ij->i", a, np.cross(b, c)).sum() / 6.0)
+
+    def vertex_normals(self) -> np.ndarray:
+        """float64 (N, 3) unit vertex normals: the area-weighted mean of the triangles' normals at
+        each vertex (outward for an outward-wound surface); zero for a vertex of no triangle."""
+        a, b, c = (self.points[self.triangles[:, m]] for m in range(3))
+        weighted = np.cross(b - a, c - a)  # twice the area times the unit normal
+        corner_weight = np.repeat(weighted, 3, axis=0)  # the rows of triangles.reshape(-1)
+        out = np.stack([np.bincount(self.triangles.reshape(-1), corner_weight[:, k], minlength=len(self.points))
+                        for k in range(3)], axis=1)
+        length = np.linalg.norm(out, axis=1, keepdims=True)
+        return np.divide(out, length, out=np.zeros_like(out), where=length > 0)
 
     def area(self) -> float:
         a, b, c = (self.points[self.triangles[:, m]] for m in range(3))

@@ -7,21 +7,13 @@ from hypothesis import strategies as st
 import meshloom
 from meshloom.image import marching_tetrahedra
 from meshloom.surface import TriangleSurface
+from surface_shapes import union
 
 
 def octahedron(center=(0.0, 0.0, 0.0), scale=1.0) -> TriangleSurface:
     points = scale * np.array([[1, 0, 0], [-1, 0, 0], [0, 1, 0], [0, -1, 0], [0, 0, 1], [0, 0, -1]], float)
     triangles = np.array([[0, 2, 4], [2, 1, 4], [1, 3, 4], [3, 0, 4], [2, 0, 5], [1, 2, 5], [3, 1, 5], [0, 3, 5]])
     return TriangleSurface(points + center, triangles)
-
-
-def union(*surfaces) -> TriangleSurface:
-    points, triangles, offset = [], [], 0
-    for s in surfaces:
-        points.append(s.points)
-        triangles.append(s.triangles + offset)
-        offset += len(s.points)
-    return TriangleSurface(np.vstack(points), np.vstack(triangles))
 
 
 def test_octahedron_properties():
