@@ -73,7 +73,7 @@ from ..surface.orientation import orient_outward
 from ..surface.triangle_surface import TriangleSurface, require_surface
 
 __all__ = ["BoundaryField", "boundary_field", "image_boundary_field", "surface_boundary_field",
-           "BACKGROUND_FRACTION", "END_MIN_VOXELS", "END_MIN_COSINE"]
+           "BACKGROUND_FRACTION", "END_MIN_VOXELS", "END_MIN_COSINE", "END_DEPTH", "THIN_RADIUS", "MIN_EDGE_COVERAGE"]
 
 BACKGROUND_FRACTION = 0.4  # a segmentation this large is the background (as pipeline.vessel_surface)
 END_MIN_VOXELS = 7         # a cross-section of a 3-voxel vessel: pi 1.5^2
