@@ -79,7 +79,7 @@ def tube():
 
 @pytest.fixture(scope="module")
 def tree():
-    """A two-generation tree with its root cut by the image's top and a side cut off."""
+    """A two-generation tree, the image cut across its root three points below the root's start."""
     phantom = make_phantom("tree", shape=(128, 128, 96), spacing=SPACING, generations=2)
     truth = phantom.truth
     top = int((truth.points[3, 2] - phantom.volume.origin[2]) / SPACING[2])
