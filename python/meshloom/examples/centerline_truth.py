@@ -15,6 +15,8 @@ module holds them, as functions of a truth, with the round-cone distance they re
   points, ends and aneurysm sacs (where the issue's accuracy targets are measured).
 - ``branch_points(truth)``: the true branch points with the unit directions of the parent and the
   daughters there and the angles between them.
+- ``compare_centerlines(truth, tree, voxel_mm)``: extracted centerlines scored as issue 15 states its
+  targets (axis distance in voxels, radius error, branch points found and spurious, angle errors).
 
 All lengths are mm, angles degrees; everything is numpy, vectorised over the query points.
 """
@@ -28,8 +30,8 @@ from .._arrays import non_negative_number, positive_number, real_array
 from .._core import InputError
 from ..centerline.tree import CenterlineTree
 
-__all__ = ["AxisDistance", "TrueBranchPoint", "axis_distance", "branch_points", "centerline_tree", "end_points",
-           "nearest_round_cone", "round_cone_distance", "tree_index"]
+__all__ = ["AxisDistance", "TrueBranchPoint", "axis_distance", "branch_points", "centerline_tree", "compare_centerlines",
+           "end_points", "nearest_round_cone", "round_cone_distance", "tree_index"]
 
 
 # ------------------------------------------------------------------------------- round cones
@@ -267,3 +269,93 @@ def branch_points(truth, fit_length: float | None = None) -> tuple[TrueBranchPoi
                                    int(p), daughters, incoming, leaving,
                                    _angle(leaving[:, None], leaving[None]), _angle(incoming[None], leaving)))
     return tuple(out)
+
+
+# ------------------------------------------------------------------- scoring extracted centerlines
+
+def _percent(values: np.ndarray) -> dict:
+    """mean and RMS of relative errors, in %, and the count (None without values)."""
+    if not len(values):
+        return {"mean_percent": None, "rms_percent": None, "count": 0}
+    return {"mean_percent": float(100 * values.mean()), "rms_percent": float(100 * np.sqrt(np.mean(values ** 2))),
+            "count": int(len(values))}
+
+
+def _angle_pairs(found_directions: np.ndarray, true_directions: np.ndarray) -> list[int]:
+    """For each true daughter direction, the found daughter whose direction is nearest (greedy on
+    the angles between them, each found daughter used once)."""
+    cost = _angle(true_directions[:, None], found_directions[None])
+    match, used = [-1] * len(true_directions), set()
+    for flat in np.argsort(cost, axis=None):
+        t, f = divmod(int(flat), cost.shape[1])
+        if match[t] < 0 and f not in used:
+            match[t] = f
+            used.add(f)
+    return match
+
+
+def compare_centerlines(truth, tree: CenterlineTree, voxel_mm: float, *, branch_radii: float = 2.0,
+                        end_radii: float = 1.0, fit_from: float = 1.0, fit_to: float = 3.0) -> dict:
+    """Score ``tree`` (extracted centerlines) against the phantom's exact axes, as issue 15 states
+    its targets, measured at the tree's points away from branch points and ends (axis_distance with
+    ``branch_radii``, ``end_radii``): the distance to the true axis in voxels of ``voxel_mm`` (mean,
+    p95, max), the radius error against the true cross-section radius in % (mean, RMS; all vessels,
+    those >= 6 voxels across and those < 6), the true branch points found (a tree branch point
+    within 2 true radii of each, each used once), the tree's branch points that match none
+    (spurious), and at each matched bifurcation the errors of the angles between daughters and of each
+    daughter to the parent, both sides measured alike: lines fitted from ``fit_from`` to ``fit_to``
+    radii past the branch point (meshloom.centerline.bifurcations) on the tree and on the exact axes.
+    JSON-able."""
+    voxel_mm = positive_number(voxel_mm, "voxel_mm")
+    if not isinstance(tree, CenterlineTree):
+        raise InputError(f"tree must be a meshloom.centerline.CenterlineTree, got {type(tree).__name__}")
+    d = axis_distance(truth, tree.points, branch_radii, end_radii)
+    away = d.away
+    dist = d.distance[away] / voxel_mm
+    rel = (tree.radius[away] - d.section_radius[away]) / d.section_radius[away]
+    wide = 2 * d.section_radius[away] >= 6 * voxel_mm
+    out = {
+        "voxel_mm": voxel_mm, "points": int(len(tree.points)), "points_measured": int(away.sum()),
+        "axis_distance_voxel": {"mean": float(dist.mean()) if len(dist) else None,
+                                "p95": float(np.percentile(dist, 95)) if len(dist) else None,
+                                "max": float(dist.max()) if len(dist) else None},
+        "radius_error": {"all": _percent(rel), "at_least_6_voxels_across": _percent(rel[wide]),
+                         "under_6_voxels_across": _percent(rel[~wide])},
+    }
+    true_tree = centerline_tree(truth)
+    true_bifs = true_tree.bifurcations(fit_from, fit_to)
+    found_bifs = tree.bifurcations(fit_from, fit_to) if tree.branch_points else []
+    found_at = np.array([b.position for b in found_bifs]).reshape(-1, 3)
+    used, matches = set(), []
+    for tb in true_bifs:
+        if not len(found_at):
+            break
+        gap = np.linalg.norm(found_at - tb.position, axis=1)
+        for k in np.argsort(gap):
+            if gap[k] > 2 * tb.radius:
+                break
+            if int(k) not in used:
+                used.add(int(k))
+                matches.append((tb, found_bifs[int(k)], float(gap[k])))
+                break
+    angle_errors, parent_errors, records = [], [], []
+    for tb, fb, gap in matches:
+        record = {"position_mm": tb.position.tolist(), "found_at_mm": fb.position.tolist(), "offset_voxel": gap / voxel_mm,
+                  "true_daughters": len(tb.daughters), "found_daughters": len(fb.daughters)}
+        if len(fb.daughters) == len(tb.daughters):
+            pair = _angle_pairs(np.array([x.direction for x in fb.daughters]), np.array([x.direction for x in tb.daughters]))
+            errors = [fb.angle(pair[i], pair[j]) - value for i, j, value in tb.daughter_angles]
+            parents = [fb.parent_angles[pair[i]] - value for i, value in enumerate(tb.parent_angles)]
+            angle_errors += errors
+            parent_errors += parents
+            record.update({"daughter_angle_errors_deg": [float(e) for e in errors],
+                           "parent_angle_errors_deg": [float(e) for e in parents]})
+        records.append(record)
+    out["branch_points"] = {"true": len(true_bifs), "found": len(found_bifs), "matched": len(matches),
+                            "spurious": len(found_bifs) - len(matches), "matches": records}
+    out["angle_error_deg"] = {
+        "daughters_mean_abs": float(np.mean(np.abs(angle_errors))) if angle_errors else None,
+        "daughters_max_abs": float(np.max(np.abs(angle_errors))) if angle_errors else None,
+        "parent_mean_abs": float(np.mean(np.abs(parent_errors))) if parent_errors else None,
+        "parent_max_abs": float(np.max(np.abs(parent_errors))) if parent_errors else None}
+    return out

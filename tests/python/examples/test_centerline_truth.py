@@ -9,7 +9,7 @@ import pytest
 
 import meshloom
 from meshloom.centerline import CenterlineTree
-from meshloom.examples.centerline_truth import end_points, round_cone_distance, tree_index
+from meshloom.examples.centerline_truth import compare_centerlines, end_points, round_cone_distance, tree_index
 from meshloom.examples.phantoms import phantom_geometry
 
 SHAPE, SPACING = (64, 56, 48), (0.3, 0.35, 0.45)
@@ -209,3 +209,36 @@ def test_bad_measure_input():
         truth.axis_distance([[0, 0]])
     with pytest.raises(meshloom.InputError, match="fit_length must be positive"):
         truth.branch_points(fit_length=0)
+
+
+# ------------------------------------------------------------------- compare_centerlines
+
+def test_the_exact_axes_score_perfectly_and_a_shifted_copy_by_its_shift():
+    truth = phantom_geometry("y", shape=(96, 96, 96), spacing=(0.25, 0.25, 0.25), angle=70)
+    exact = truth.centerline_tree()
+    score = compare_centerlines(truth, exact, 0.25)
+    assert score["axis_distance_voxel"]["max"] < 1e-9
+    assert abs(score["radius_error"]["all"]["mean_percent"]) < 1e-9
+    assert score["branch_points"] == {**score["branch_points"], "true": 1, "found": 1, "matched": 1, "spurious": 0}
+    assert score["angle_error_deg"]["daughters_max_abs"] < 1e-9
+    # Shifted by half a voxel across the flow and radii 5 % too large: the score says so.
+    normal = np.cross(exact.points[1] - exact.points[0], [0, 0, 1.0])
+    normal /= np.linalg.norm(normal)
+    moved = CenterlineTree(exact.points + 0.125 * normal, exact.radius * 1.05, exact.branches, exact.parent)
+    score = compare_centerlines(truth, moved, 0.25)
+    assert 0.3 < score["axis_distance_voxel"]["mean"] <= 0.5 + 1e-9
+    assert score["radius_error"]["all"]["mean_percent"] == pytest.approx(5.0, abs=0.5)
+    assert score["branch_points"]["matched"] == 1
+
+
+def test_a_missing_branch_point_and_a_bad_voxel_are_reported():
+    truth = phantom_geometry("y", shape=(96, 96, 96), spacing=(0.25, 0.25, 0.25))
+    exact = truth.centerline_tree()
+    root = exact.branches[exact.root]
+    trunk = CenterlineTree(exact.points[root], exact.radius[root], [np.arange(len(root))], [-1])
+    score = compare_centerlines(truth, trunk, 0.25)
+    assert score["branch_points"]["true"] == 1 and score["branch_points"]["matched"] == 0
+    with pytest.raises(meshloom.InputError, match="voxel_mm"):
+        compare_centerlines(truth, exact, 0)
+    with pytest.raises(meshloom.InputError, match="CenterlineTree"):
+        compare_centerlines(truth, {"points": []}, 0.25)
