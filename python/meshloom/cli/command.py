@@ -7,7 +7,7 @@ import sys
 
 from .. import __version__
 from .._core import InputError, MeshingError
-from . import airfoil, cascade, demo, grids, image
+from . import airfoil, cascade, centerlines, demo, grids, image
 from .options import negative_values
 
 
@@ -22,6 +22,7 @@ def build_parser() -> argparse.ArgumentParser:
     airfoil.add_command(sub)
     cascade.add_command(sub)
     image.add_commands(sub)  # phantom, segment, surface, volume-info
+    centerlines.add_command(sub)
     demo.add_command(sub)
     return parser
 
