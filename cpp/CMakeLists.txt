@@ -52,6 +52,7 @@ add_library(meshloom SHARED
   src/image/fuzzy_connectedness.cpp
   src/image/contour_volume.cpp
   src/centerline/tree.cpp
+  src/centerline/extract.cpp src/centerline/extract/tetrahedra.cpp src/centerline/extract/face_field.cpp src/centerline/extract/point_grid.cpp src/centerline/extract/wall.cpp src/centerline/extract/slices.cpp src/centerline/extract/graph.cpp src/centerline/extract/lines.cpp
   src/surface/delaunay_2d.cpp
   src/volume/tetrahedralize_box.cpp
   src/io/cgns.cpp

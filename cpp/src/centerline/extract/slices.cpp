@@ -1,0 +1,87 @@
+#include "centerline/extract/slices.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+
+#include "centerline/extract/vec.hpp"
+
+namespace meshloom::centerline::extraction {
+
+namespace {
+
+// Calls visit(distance across the axis, sector) for each wall point of the slice at `near` to
+// `far` radii whose vector points at the centre.
+template <class Visit>
+void visit_support(const Wall& wall, const Slice& s, double near, double far, int sectors, Visit&& visit) {
+  const int least = std::abs(s.axis[0]) <= std::abs(s.axis[1]) && std::abs(s.axis[0]) <= std::abs(s.axis[2]) ? 0
+                    : std::abs(s.axis[1]) <= std::abs(s.axis[2])                                           ? 1
+                                                                                                            : 2;
+  Point pick{0, 0, 0};
+  pick[std::size_t(least)] = 1;
+  const Point u = unit(across(pick, s.axis)), w = s.axis ^ u;
+  const double lo = near * s.radius, hi = far * s.radius;
+  wall.grid.visit_slab(s.centre, s.axis, hi, wall.half_thickness, [&](std::uint32_t i) {
+    const Point d = wall.points[i] - s.centre;
+    const double along = d | s.axis;
+    if (std::abs(along) > wall.half_thickness) return;
+    const Point side = d - along * s.axis;
+    const double rho = length(side);
+    if (rho < lo || rho > hi) return;
+    if (-(d | wall.inward[i]) < wall.cos_angle * length(d)) return;  // does not point at the centre
+    const double angle = std::atan2(side | w, side | u);             // -pi..pi
+    const int sector = std::min(sectors - 1, int((angle + M_PI) / (2 * M_PI) * sectors));
+    visit(rho, sector);
+  });
+}
+
+// Whether `occupied` has at least `least` sectors and no empty run of sectors / 2.
+bool surround_mask(std::uint64_t occupied, int sectors, int least) {
+  int count = 0, run = 0, longest = 0;
+  for (int k = 0; k < sectors; ++k) count += int((occupied >> k) & 1u);
+  if (count < least || count == 0) return false;
+  for (int k = 0; k < 2 * sectors; ++k) {  // twice round: runs that wrap
+    run = ((occupied >> (k % sectors)) & 1u) ? 0 : run + 1;
+    longest = std::max(longest, run);
+  }
+  return longest < (sectors + 1) / 2;
+}
+
+}  // namespace
+
+bool surrounded(const Wall& wall, const Slice& slice, int sectors, int min_directions) {
+  std::uint64_t occupied = 0;
+  visit_support(wall, slice, 0.5, 1.6, sectors, [&](double, int sector) { occupied |= std::uint64_t(1) << sector; });
+  return surround_mask(occupied, sectors, min_directions);
+}
+
+std::optional<double> slice_radius(const Wall& wall, const Slice& slice, int sectors, int min_directions) {
+  std::vector<std::pair<double, int>> support;
+  visit_support(wall, slice, 0.4, 2.0, sectors, [&](double rho, int sector) { support.emplace_back(rho, sector); });
+  if (support.empty()) return std::nullopt;
+  std::vector<double> rhos(support.size());
+  for (std::size_t k = 0; k < support.size(); ++k) rhos[k] = support[k].first;
+  auto mid = rhos.begin() + std::ptrdiff_t(rhos.size() / 2);
+  std::nth_element(rhos.begin(), mid, rhos.end());
+  const double median = *mid;
+  std::vector<double> sum(std::size_t(sectors), 0.0);
+  std::vector<int> count(std::size_t(sectors), 0);
+  std::uint64_t occupied = 0;
+  for (const auto& [rho, sector] : support)
+    if (std::abs(rho - median) <= 0.3 * median) {
+      sum[std::size_t(sector)] += rho;
+      ++count[std::size_t(sector)];
+      occupied |= std::uint64_t(1) << sector;
+    }
+  if (!surround_mask(occupied, sectors, min_directions)) return std::nullopt;
+  double total = 0;
+  int used = 0;
+  for (int k = 0; k < sectors; ++k)
+    if (count[std::size_t(k)] > 0) {
+      total += sum[std::size_t(k)] / count[std::size_t(k)];
+      ++used;
+    }
+  return total / used;
+}
+
+}  // namespace meshloom::centerline::extraction
