@@ -34,6 +34,7 @@ add_executable(meshloom_tests
   image/test_fuzzy_connectedness.cpp
   image/test_contour_volume.cpp
   centerline/test_tree.cpp
+  centerline/test_extract.cpp
   surface/test_delaunay_2d.cpp
   volume/test_tetrahedralize_box.cpp
   io/test_cgns.cpp

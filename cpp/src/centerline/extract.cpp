@@ -115,8 +115,16 @@ ExtractResult extract_centerlines(const std::vector<Point>& points, const std::v
   require(spacing > 0, "extract_centerlines: the points have no near neighbours (all in one place?)");
   st.point_spacing = spacing;
   const PointGrid grid(points, kWallReach * spacing);
-  const std::vector<char> use = wall_test(points, inward, grid, spacing, progress);
+  const WallTest wall_points = wall_test(points, inward, grid, spacing, progress);
+  const std::vector<char>& use = wall_points.keep;
   st.outliers_removed = std::size_t(std::count(use.begin(), use.end(), 0));
+  // When nothing is found, say so if the wall curves away from the vectors at most points.
+  const std::size_t votes = wall_points.curving_towards + wall_points.curving_away;
+  const std::string outward = 2 * wall_points.curving_away > votes && votes > 0
+                                  ? "; the wall curves away from the vectors at " +
+                                        std::to_string(100 * wall_points.curving_away / votes) +
+                                        " % of the points: outward normals need negating"
+                                  : "";
   if (points.size() - st.outliers_removed < kMinPoints)
     throw MeshingError("centerlines: only " + std::to_string(points.size() - st.outliers_removed) + " of the " +
                        std::to_string(points.size()) + " points pass the wall test (vectors that agree with their "
@@ -137,10 +145,11 @@ ExtractResult extract_centerlines(const std::vector<Point>& points, const std::v
   if (scan.cross_sections == 0)
     throw MeshingError("centerlines: no face of the " + std::to_string(scan.inside) +
                        " inside tetrahedra is a cross-section (|n . v| < cross_section_threshold = " +
-                       fmt(options.cross_section_threshold) + " at its corners)");
+                       fmt(options.cross_section_threshold) + " at its corners)" + outward);
   if (scan.singular == 0)
     throw MeshingError("centerlines: none of the " + std::to_string(scan.cross_sections) +
-                       " cross-section faces holds an attracting node or focus of the vector field");
+                       " cross-section faces holds an attracting node or focus of the vector field with isotropy >= "
+                       "min_isotropy = " + fmt(options.min_isotropy) + outward);
 
   // Step 2, the noise rule's slice part.
   auto stage = std::chrono::steady_clock::now();
@@ -163,7 +172,7 @@ ExtractResult extract_centerlines(const std::vector<Point>& points, const std::v
   if (nodes.empty())
     throw MeshingError("centerlines: the noise rule rejected all " + std::to_string(st.noise_rejected) +
                        " center points (wall points pointing at them from fewer than " +
-                       std::to_string(options.min_directions) + " directions)");
+                       std::to_string(options.min_directions) + " directions)" + outward);
   st.seconds_noise = seconds_since(stage);
 
   // Step 3: the line graph.

@@ -147,7 +147,8 @@ std::vector<Polyline> finish_lines(const RawTree& tree, const Wall& wall, double
     const auto& p = lines[b].points;
     const std::size_t a = k > 0 ? k - 1 : k, c = std::min(p.size() - 1, k + 1);
     const Slice slice{p[k], unit(p[c] - p[a]), lines[b].radius[k]};
-    if (auto r = slice_radius(wall, slice, 2 * options.sectors, options.min_directions)) measured[i] = *r;
+    const auto support = slice_support(wall, slice, 2 * options.sectors, options.min_directions);
+    if (auto r = slice_radius(support, 2 * options.sectors)) measured[i] = *r;
   }, progress);
   for (std::size_t i = 0, b = 0; b < nb; ++b) {
     auto& line = lines[b];

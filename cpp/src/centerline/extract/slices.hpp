@@ -1,6 +1,7 @@
 #pragma once
 // The wall points of a slice through a center point (steps 2 and 5 of extract.hpp): the noise
 // rule's count of directions, and the radius.
+#include <cstdint>
 #include <optional>
 #include <vector>
 
@@ -20,9 +21,21 @@ struct Slice {
 // sectors are empty (no empty half circle).
 bool surrounded(const Wall& wall, const Slice& slice, int sectors, int min_directions);
 
-// The radius: supporting wall points at 0.4 to 2 radii, those within 30 % of their median
-// distance across the axis, averaged per sector of `sectors` and then over the occupied sectors.
-// Nothing when fewer than min_directions sectors are occupied.
-std::optional<double> slice_radius(const Wall& wall, const Slice& slice, int sectors, int min_directions);
+// A wall point of a slice that points at its centre: its index, its distance across the axis (mm)
+// and its angular sector.
+struct Support {
+  std::uint32_t index;
+  double distance;
+  int sector;
+};
+
+// The wall points of the slice at 0.4 to 2 radii that point at its centre, those within 30 % of
+// their median distance across the axis: the nearest ring of this vessel, not a neighbour's. Empty
+// when fewer than min_directions of `sectors` sectors are occupied or a half circle is empty.
+std::vector<Support> slice_support(const Wall& wall, const Slice& slice, int sectors, int min_directions);
+
+// The radius: the support's distances across the axis, averaged per sector and then over the
+// occupied sectors (so that unevenly sampled walls weigh each direction alike).
+std::optional<double> slice_radius(const std::vector<Support>& support, int sectors);
 
 }  // namespace meshloom::centerline::extraction

@@ -41,28 +41,38 @@ double median_spacing(const std::vector<Point>& points, std::size_t sample) {
   return *mid;
 }
 
-std::vector<char> wall_test(const std::vector<Point>& points, const std::vector<Point>& inward, const PointGrid& grid,
-                            double spacing, const ProgressCallback& callback) {
+WallTest wall_test(const std::vector<Point>& points, const std::vector<Point>& inward, const PointGrid& grid,
+                   double spacing, const ProgressCallback& callback) {
   const double reach = kWallReach * spacing, cos_wall = std::cos(kWallAngle * M_PI / 180);
   const double sin_tangent = std::sin(kWallTangent * M_PI / 180);
   std::vector<char> keep(points.size(), 0);
+  std::vector<signed char> bend(points.size(), 0);
   const std::size_t chunk = 1024, chunks = (points.size() + chunk - 1) / chunk;
   Progress progress(callback, "centerlines: wall test", chunks);
   internal::parallel_for(chunks, [&](std::size_t c) {
     for (std::size_t i = c * chunk; i < std::min(points.size(), (c + 1) * chunk); ++i) {
       std::size_t near = 0, agree = 0;
+      double towards = 0;
       grid.visit_box(points[i], reach, [&](std::uint32_t j) {
         const Point d = points[j] - points[i];
         const double l = length(d);
         const double ahead = d | inward[i];
         if (j == i || l > reach || l == 0 || ahead > sin_tangent * l) return;  // across the lumen
         ++near;
+        if (ahead >= -sin_tangent * l) towards += ahead;
         if (ahead >= -sin_tangent * l && (inward[i] | inward[j]) >= cos_wall) ++agree;
       });
       keep[i] = agree >= 2 && 2 * agree >= near;
+      bend[i] = towards > 0 ? 1 : towards < 0 ? -1 : 0;
     }
   }, progress);
-  return keep;
+  WallTest out;
+  for (signed char b : bend) {
+    out.curving_towards += b > 0;
+    out.curving_away += b < 0;
+  }
+  out.keep = std::move(keep);
+  return out;
 }
 
 }  // namespace meshloom::centerline::extraction

@@ -32,8 +32,16 @@ struct Wall {
   double cos_angle;       // a wall point supports a centre when its vector points at it this closely
 };
 
-// Which points pass the wall test (grid cells of at least kWallReach spacings), in parallel.
-std::vector<char> wall_test(const std::vector<Point>& points, const std::vector<Point>& inward, const PointGrid& grid,
-                            double spacing, const ProgressCallback& progress);
+struct WallTest {
+  std::vector<char> keep;  // which points pass
+  // Points whose neighbours in the tangent band lie on the side their vector points to (the wall
+  // curves towards it, as a vessel's does towards its inside), and the others: a vote on whether
+  // the vectors point in or out, for the error messages.
+  std::size_t curving_towards = 0, curving_away = 0;
+};
+
+// The wall test on a grid of cells of at least kWallReach spacings, in parallel.
+WallTest wall_test(const std::vector<Point>& points, const std::vector<Point>& inward, const PointGrid& grid,
+                   double spacing, const ProgressCallback& progress);
 
 }  // namespace meshloom::centerline::extraction
