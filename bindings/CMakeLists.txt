@@ -27,6 +27,7 @@ pybind11_add_module(_core MODULE
   image/fuzzy_connectedness.cpp
   image/contour_volume.cpp
   centerline/tree.cpp
+  centerline/extract.cpp
   surface/delaunay_2d.cpp
   volume/tetrahedralize_box.cpp
   io/cgns.cpp

@@ -31,6 +31,7 @@ void bind_image_fuzzy_connectedness(py::module_& m);
 void bind_image_contour_volume(py::module_& m);
 
 void bind_centerline_tree(py::module_& m);
+void bind_centerline_extract(py::module_& m);
 
 void bind_surface_delaunay_2d(py::module_& m);
 
@@ -81,6 +82,7 @@ PYBIND11_MODULE(_core, m) {
 
   auto centerline = m.def_submodule("centerline", "Centerlines, radii and branch graphs of vessel trees (chapter 7.3)");
   b::bind_centerline_tree(centerline);
+  b::bind_centerline_extract(centerline);
 
   auto surface = m.def_submodule("surface", "Triangle-surface algorithms");
   b::bind_surface_delaunay_2d(surface);
