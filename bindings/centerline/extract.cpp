@@ -30,33 +30,24 @@ std::array<centerline::Point, 3> to_three(const py::handle& array, const std::st
 }
 
 py::dict stats_dict(const centerline::ExtractStats& s) {
-  py::dict d;
-  d["points"] = s.points;
-  d["duplicate_points"] = s.duplicate_points;
-  d["outliers_removed"] = s.outliers_removed;
+  using S = centerline::ExtractStats;
+  static const std::pair<const char*, std::size_t S::*> counts[] = {
+      {"points", &S::points}, {"outliers_removed", &S::outliers_removed}, {"duplicate_points", &S::duplicate_points},
+      {"tetrahedra", &S::tetrahedra}, {"inside_tetrahedra", &S::inside_tetrahedra}, {"faces", &S::faces},
+      {"cross_section_faces", &S::cross_section_faces}, {"singular_faces", &S::singular_faces},
+      {"center_points", &S::center_points}, {"noise_rejected", &S::noise_rejected}, {"links", &S::links},
+      {"gaps_closed", &S::gaps_closed}, {"spurs_removed", &S::spurs_removed},
+      {"branch_points_merged", &S::branch_points_merged}, {"pieces_dropped", &S::pieces_dropped}};
+  static const std::pair<const char*, double S::*> seconds[] = {
+      {"wall", &S::seconds_wall}, {"delaunay", &S::seconds_delaunay}, {"faces", &S::seconds_faces},
+      {"noise", &S::seconds_noise}, {"graph", &S::seconds_graph}, {"lines", &S::seconds_lines},
+      {"total", &S::seconds_total}};
+  py::dict d, t;
+  for (const auto& [name, member] : counts) d[name] = s.*member;
   d["point_spacing"] = s.point_spacing;
-  d["tetrahedra"] = s.tetrahedra;
-  d["inside_tetrahedra"] = s.inside_tetrahedra;
-  d["faces"] = s.faces;
-  d["cross_section_faces"] = s.cross_section_faces;
-  d["singular_faces"] = s.singular_faces;
-  d["center_points"] = s.center_points;
-  d["noise_rejected"] = s.noise_rejected;
-  d["links"] = s.links;
-  d["gaps_closed"] = s.gaps_closed;
-  d["spurs_removed"] = s.spurs_removed;
-  d["branch_points_merged"] = s.branch_points_merged;
-  d["pieces_dropped"] = s.pieces_dropped;
   d["length_dropped"] = s.length_dropped;
-  py::dict seconds;
-  seconds["wall"] = s.seconds_wall;
-  seconds["delaunay"] = s.seconds_delaunay;
-  seconds["faces"] = s.seconds_faces;
-  seconds["noise"] = s.seconds_noise;
-  seconds["graph"] = s.seconds_graph;
-  seconds["lines"] = s.seconds_lines;
-  seconds["total"] = s.seconds_total;
-  d["seconds"] = seconds;
+  for (const auto& [name, member] : seconds) t[name] = s.*member;
+  d["seconds"] = t;
   return d;
 }
 

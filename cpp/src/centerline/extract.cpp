@@ -130,24 +130,16 @@ ExtractResult extract_centerlines(const std::vector<Point>& points, const std::v
                        std::to_string(points.size()) + " points pass the wall test (vectors that agree with their "
                        "neighbours along the wall); are the vectors normals of the wall?");
   st.seconds_wall = seconds_since(started);
-  FaceScan scan = scan_faces(points, inward, use, options, progress);
-  st.duplicate_points = scan.duplicates;
-  st.tetrahedra = scan.tetrahedra;
-  st.inside_tetrahedra = scan.inside;
-  st.faces = scan.faces;
-  st.cross_section_faces = scan.cross_sections;
-  st.singular_faces = scan.singular;
-  st.seconds_delaunay = scan.seconds_delaunay;
-  st.seconds_faces = scan.seconds_faces;
-  if (scan.inside == 0)
-    throw MeshingError("centerlines: no tetrahedron lies inside the vessel (of " + std::to_string(scan.tetrahedra) +
+  FaceScan scan = scan_faces(points, inward, use, options, st, progress);
+  if (st.inside_tetrahedra == 0)
+    throw MeshingError("centerlines: no tetrahedron lies inside the vessel (of " + std::to_string(st.tetrahedra) +
                        "): the vectors must point into the vessel; outward normals need negating");
-  if (scan.cross_sections == 0)
-    throw MeshingError("centerlines: no face of the " + std::to_string(scan.inside) +
+  if (st.cross_section_faces == 0)
+    throw MeshingError("centerlines: no face of the " + std::to_string(st.inside_tetrahedra) +
                        " inside tetrahedra is a cross-section (|n . v| < cross_section_threshold = " +
                        fmt(options.cross_section_threshold) + " at its corners)" + outward);
-  if (scan.singular == 0)
-    throw MeshingError("centerlines: none of the " + std::to_string(scan.cross_sections) +
+  if (st.singular_faces == 0)
+    throw MeshingError("centerlines: none of the " + std::to_string(st.cross_section_faces) +
                        " cross-section faces holds an attracting node or focus of the vector field with isotropy >= "
                        "min_isotropy = " + fmt(options.min_isotropy) + outward);
 
@@ -167,7 +159,7 @@ ExtractResult extract_centerlines(const std::vector<Point>& points, const std::v
   for (std::size_t i = 0; i < scan.centers.size(); ++i)
     if (keep[i]) nodes.push_back({scan.centers[i].position, scan.centers[i].radius, scan.centers[i].cells});
   st.center_points = nodes.size();
-  st.noise_rejected = scan.vector_rejected + (scan.centers.size() - nodes.size());
+  st.noise_rejected += scan.centers.size() - nodes.size();
   std::vector<CenterPoint>().swap(scan.centers);
   if (nodes.empty())
     throw MeshingError("centerlines: the noise rule rejected all " + std::to_string(st.noise_rejected) +
@@ -177,13 +169,7 @@ ExtractResult extract_centerlines(const std::vector<Point>& points, const std::v
 
   // Step 3: the line graph.
   stage = std::chrono::steady_clock::now();
-  const RawTree raw = build_tree(nodes, options);
-  st.links = raw.links;
-  st.gaps_closed = raw.gaps_closed;
-  st.spurs_removed = raw.spurs_removed;
-  st.branch_points_merged = raw.branch_points_merged;
-  st.pieces_dropped = raw.pieces_dropped;
-  st.length_dropped = raw.length_dropped;
+  const RawTree raw = build_tree(nodes, options, st);
   st.seconds_graph = seconds_since(stage);
 
   // Steps 4-5: smoothing, resampling, radii; then the tree with shared branch points.

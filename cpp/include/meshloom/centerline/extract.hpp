@@ -6,9 +6,9 @@
 // 1. Wall test: of the points within 2.5 median spacings of a point and within 30 degrees of its
 //    tangent plane, at least two, and at least half, must have vectors within 60 degrees of its
 //    own; the others (a stray point in the lumen, the few points of a noise voxel, whose vectors
-//    turn too fast) are left out. Delaunay tetrahedrization
-//    of the points kept (CGAL). A tetrahedron is inside the vessel when the
-//    vector of each of its corners points to the side of its circumcentre: (c - p_i) . v_i > 0.
+//    turn too fast) are left out. Delaunay tetrahedrization of the points kept (CGAL). A
+//    tetrahedron is inside the vessel when the vector of each of its corners points to the side of
+//    its circumcentre: (c - p_i) . v_i > 0.
 //    The circumcentre of a Delaunay tetrahedron of wall samples is a Voronoi vertex, near the
 //    medial axis inside or the outer one outside, and c - p_i then runs nearly along the wall
 //    normal, so the sign is a firm vote even with noisy vectors. Tetrahedra bridging a small gap
@@ -28,14 +28,16 @@
 //    occupy at least min_directions of `sectors` equal angular sectors around the face normal,
 //    and no half circle is empty. A noise point or an outlier has nobody pointing at it.
 // 3. Center points are connected through the tetrahedra: two center points on faces of one
-//    tetrahedron are neighbours along the line, and so are center points closer than half their
-//    radii (where the axis crosses an edge, two faces see it). The shortest spanning forest of
-//    these links is the raw line graph. Spurs shorter than spur_length radii are removed; line
-//    ends that face each other, or face a line, within gap_distance radii and gap_angle of the
-//    end's direction are joined (the gaps the thresholds leave, and the junctions, where the
-//    cross-sections stop being discs). Branch points closer than spur_length radii merge (a
-//    trifurcation seen as two bifurcations); each branch point moves to the least-squares
-//    intersection of its branches' axes fitted past the junction.
+//    tetrahedron are neighbours along the line, and so are a center point and its three nearest
+//    closer than half their radii (where the axis crosses an edge, two faces see it). The shortest
+//    spanning forest of these links is the raw line graph. Spurs shorter than spur_length radii
+//    are removed, the shortest first (the hairs of a line before its ends); line ends that face a
+//    line within gap_distance radii and gap_angle of the end's direction are joined to it (the
+//    gaps the thresholds leave, and the junctions, where the cross-sections stop being discs).
+//    Branch points closer than spur_length radii merge (a trifurcation seen as two bifurcations);
+//    each branch point moves to the least-squares meeting point of its branches' axes, fitted to
+//    their center points 0.75 to 2 radii from it, and the center points nearer than 0.75 radii
+//    give way to straight pieces.
 // 4. Each branch is smoothed by local quadratic regression over `smoothing` radii (no shrinkage on
 //    curved vessels; no point moves more than max_shift radii) and resampled at `spacing`.
 // 5. Radius at each output point: the mean over angular sectors of the distance, across the line,
@@ -72,7 +74,7 @@ struct ExtractOptions {
   // Noise rule and radii: a wall point supports a center point when its vector points at it within
   // this angle (degrees, 0 < angle < 90).
   double max_vector_angle = 35;
-  int sectors = 8;         // angular sectors of the noise rule (4..64)
+  int sectors = 8;         // angular sectors of the noise rule (4..32; the radii use twice as many)
   int min_directions = 3;  // sectors that must hold a supporting wall point (1..sectors)
   // Half-thickness of a slice (mm) for the noise rule and the radii; 0: 0.75 x the median spacing
   // of the wall points.
@@ -125,8 +127,10 @@ struct ExtractResult {
 // InputError: fewer than 20 points, counts that differ, non-finite values, vectors whose length is
 // not 1 within 1e-3, options out of range, a root point farther than the points' bounding-box
 // diagonal from the box, points that span no volume. MeshingError naming the stage when no
-// centerline is found (no tetrahedron inside: outward vectors?; no cross-section face; no line
-// longer than its radius). The progress callback may stop the call (Cancelled).
+// centerline is found (fewer than 20 points pass the wall test; no tetrahedron inside; no
+// cross-section face; no attracting zero; the noise rule rejects all; no line longer than
+// spur_length radii), with a hint when the vectors seem to point outward. The progress callback
+// may stop the call (Cancelled).
 ExtractResult extract_centerlines(const std::vector<Point>& points, const std::vector<Point>& inward,
                                   const ExtractOptions& options = {}, const ProgressCallback& progress = {});
 

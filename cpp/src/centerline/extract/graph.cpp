@@ -51,13 +51,6 @@ struct Dsu {
   }
 };
 
-double median_of(std::vector<double> v) {
-  if (v.empty()) return 0;
-  auto mid = v.begin() + std::ptrdiff_t(v.size() / 2);
-  std::nth_element(v.begin(), mid, v.end());
-  return *mid;
-}
-
 // The line graph: a forest over the center points.
 struct Forest {
   std::vector<Point> x;
@@ -332,7 +325,7 @@ bool meeting_point(const std::vector<std::pair<Point, Point>>& lines, Point& out
 
 }  // namespace
 
-RawTree build_tree(const std::vector<GraphNode>& nodes, const ExtractOptions& options) {
+RawTree build_tree(const std::vector<GraphNode>& nodes, const ExtractOptions& options, ExtractStats& stats) {
   RawTree tree;
   Forest f;
   for (const auto& n : nodes) {
@@ -342,13 +335,13 @@ RawTree build_tree(const std::vector<GraphNode>& nodes, const ExtractOptions& op
   f.adj.assign(nodes.size(), {});
   f.alive.assign(nodes.size(), 1);
   if (nodes.empty()) throw MeshingError("centerlines: no center points");
-  tree.links = span(f, nodes);
-  tree.spurs_removed = prune_spurs(f, options.spur_length);
-  tree.gaps_closed = close_gaps(f, options.gap_distance, std::cos(options.gap_angle * M_PI / 180));
-  tree.spurs_removed += prune_spurs(f, options.spur_length);
+  stats.links = span(f, nodes);
+  stats.spurs_removed = prune_spurs(f, options.spur_length);
+  stats.gaps_closed = close_gaps(f, options.gap_distance, std::cos(options.gap_angle * M_PI / 180));
+  stats.spurs_removed += prune_spurs(f, options.spur_length);
   for (std::size_t i = 0; i < f.size(); ++i)
     if (f.degree(int(i)) == 0) f.alive[i] = 0;
-  tree.branch_points_merged = merge_branch_points(f, options.spur_length);
+  stats.branch_points_merged = merge_branch_points(f, options.spur_length);
 
   // The piece kept: the one nearest the root point, or the longest.
   int count = 0;
@@ -369,14 +362,13 @@ RawTree build_tree(const std::vector<GraphNode>& nodes, const ExtractOptions& op
   }
   for (int c = 0; c < count; ++c)
     if (c != kept) {
-      ++tree.pieces_dropped;
-      tree.length_dropped += piece_length[std::size_t(c)];
+      ++stats.pieces_dropped;
+      stats.length_dropped += piece_length[std::size_t(c)];
     }
   for (std::size_t i = 0; i < f.size(); ++i)
     if (f.alive[i] && label[i] != kept) f.kill(int(i));
 
   // The root end: nearest the root point, or the thickest (median estimate over 3 radii inward).
-  std::vector<int> ends;
   std::vector<double> radii;
   for (std::size_t i = 0; i < f.size(); ++i)
     if (f.alive[i]) radii.push_back(f.r[i]);
@@ -402,6 +394,8 @@ RawTree build_tree(const std::vector<GraphNode>& nodes, const ExtractOptions& op
       root = int(i);
     }
   }
+
+  if (root < 0) throw MeshingError("centerlines: the line graph has no end to start from");
 
   // Branches from the root outward; then each branch point moved to its branches' meeting point.
   struct Run {
@@ -442,8 +436,7 @@ RawTree build_tree(const std::vector<GraphNode>& nodes, const ExtractOptions& op
       if (fit_axis(f, arm, kFitFrom * rj, kFitTo * rj, c, d)) lines.emplace_back(c, d);
     }
     Point meet;
-    const bool ok = lines.size() >= 2 && meeting_point(lines, meet);
-    if (ok && distance(meet, joint[b]) <= kMaxBranchPointMove * rj)
+    if (lines.size() >= 2 && meeting_point(lines, meet) && distance(meet, joint[b]) <= kMaxBranchPointMove * rj)
       joint[b] = meet;
   }
   for (std::size_t b = 0; b < nb; ++b) {

@@ -25,11 +25,10 @@ struct RawBranch {
 
 struct RawTree {
   std::vector<RawBranch> branches;  // parents before daughters, the root first
-  std::size_t links = 0, gaps_closed = 0, spurs_removed = 0, branch_points_merged = 0, pieces_dropped = 0;
-  double length_dropped = 0;
 };
 
-// MeshingError when no line longer than spur_length radii remains.
-RawTree build_tree(const std::vector<GraphNode>& nodes, const ExtractOptions& options);
+// The counts of this stage go into `stats`. MeshingError when no line longer than spur_length
+// radii remains.
+RawTree build_tree(const std::vector<GraphNode>& nodes, const ExtractOptions& options, ExtractStats& stats);
 
 }  // namespace meshloom::centerline::extraction

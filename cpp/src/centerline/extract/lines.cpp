@@ -17,13 +17,6 @@ namespace {
 constexpr double kOutlierSigmas = 3.0;
 constexpr double kOutlierFloor = 0.05;
 
-double median_of(std::vector<double> v) {
-  if (v.empty()) return 0;
-  auto mid = v.begin() + std::ptrdiff_t(v.size() / 2);
-  std::nth_element(v.begin(), mid, v.end());
-  return *mid;
-}
-
 // Arc length along a polyline.
 std::vector<double> arc_length(const std::vector<Point>& p) {
   std::vector<double> s(p.size(), 0.0);
@@ -90,9 +83,7 @@ Polyline smooth_branch(const std::vector<Point>& raw, const std::vector<double>&
         residual[k] = distance(smooth[k], raw[k]);
       }
       if (pass == 1) break;
-      std::vector<double> kept;
-      for (std::size_t k = 0; k < n; ++k) kept.push_back(residual[k]);
-      const double scale = 1.4826 * median_of(kept);
+      const double scale = 1.4826 * median_of(residual);
       bool dropped = false;
       for (std::size_t k = 1; k + 1 < n; ++k)
         if (residual[k] > kOutlierSigmas * scale && residual[k] > kOutlierFloor * local[k]) {

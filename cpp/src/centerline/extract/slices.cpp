@@ -70,9 +70,7 @@ std::vector<Support> slice_support(const Wall& wall, const Slice& slice, int sec
   if (support.empty()) return support;
   std::vector<double> rhos(support.size());
   for (std::size_t k = 0; k < support.size(); ++k) rhos[k] = support[k].distance;
-  auto mid = rhos.begin() + std::ptrdiff_t(rhos.size() / 2);
-  std::nth_element(rhos.begin(), mid, rhos.end());
-  const double median = *mid;
+  const double median = median_of(std::move(rhos));
   support.erase(std::remove_if(support.begin(), support.end(),
                                [&](const Support& s) { return std::abs(s.distance - median) > 0.3 * median; }),
                 support.end());

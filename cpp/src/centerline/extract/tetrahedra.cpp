@@ -53,7 +53,8 @@ bool inside_tetrahedron(std::array<std::int32_t, 4> v, const std::vector<Point>&
 }  // namespace
 
 FaceScan scan_faces(const std::vector<Point>& input_points, const std::vector<Point>& input_inward,
-                    const std::vector<char>& use, const ExtractOptions& options, const ProgressCallback& callback) {
+                    const std::vector<char>& use, const ExtractOptions& options, ExtractStats& stats,
+                    const ProgressCallback& callback) {
   FaceScan scan;
   auto started = std::chrono::steady_clock::now();
   std::vector<std::size_t> order;
@@ -85,7 +86,7 @@ FaceScan scan_faces(const std::vector<Point>& input_points, const std::vector<Po
       const std::size_t before = dt.number_of_vertices();
       const auto vertex = dt.insert(cgal_points[k], hint);
       if (dt.number_of_vertices() > before) vertex->info() = std::int32_t(k);
-      else ++scan.duplicates;
+      else ++stats.duplicate_points;
       hint = vertex;
       progress.update(k + 1);
     }
@@ -94,7 +95,7 @@ FaceScan scan_faces(const std::vector<Point>& input_points, const std::vector<Po
   std::vector<Kernel::Point_3>().swap(cgal_points);
   require(dt.dimension() == 3, "the points that pass the wall test span no volume (their Delaunay triangulation "
                                "has dimension " + std::to_string(dt.dimension()) + "): they lie on one plane or line");
-  scan.seconds_delaunay = seconds_since(started);
+  stats.seconds_delaunay = seconds_since(started);
   started = std::chrono::steady_clock::now();
 
   Progress progress(callback, "centerlines: faces", 2 * dt.number_of_finite_cells());
@@ -104,8 +105,8 @@ FaceScan scan_faces(const std::vector<Point>& input_points, const std::vector<Po
     std::array<std::int32_t, 4> v;
     for (int k = 0; k < 4; ++k) v[std::size_t(k)] = cell->vertex(k)->info();
     const bool in = inside_tetrahedron(v, points, inward);
-    cell->info() = in ? std::int32_t(scan.inside++) : -1;
-    ++scan.tetrahedra;
+    cell->info() = in ? std::int32_t(stats.inside_tetrahedra++) : -1;
+    ++stats.tetrahedra;
     progress.update(++done);
   }
 
@@ -119,7 +120,7 @@ FaceScan scan_faces(const std::vector<Point>& input_points, const std::vector<Po
     const auto mirror = cell->neighbor(facet->second);
     const std::int32_t c0 = dt.is_infinite(cell) ? -1 : cell->info(), c1 = dt.is_infinite(mirror) ? -1 : mirror->info();
     if (c0 < 0 && c1 < 0) continue;
-    ++scan.faces;
+    ++stats.faces;
     std::array<std::int32_t, 3> ids;
     for (int k = 0, m = 0; k < 4; ++k)
       if (k != facet->second) ids[std::size_t(m++)] = cell->vertex(k)->info();
@@ -134,7 +135,7 @@ FaceScan scan_faces(const std::vector<Point>& input_points, const std::vector<Po
     for (int k = 0; k < 3 && cross_section; ++k)
       cross_section = std::abs(normal | vectors[std::size_t(k)]) < options.cross_section_threshold;
     if (!cross_section) continue;
-    ++scan.cross_sections;
+    ++stats.cross_section_faces;
     FaceSingularity zero;
     if (!solve_face_field(corners, vectors, zero)) continue;
     const auto& l = zero.barycentric;
@@ -142,7 +143,7 @@ FaceScan scan_faces(const std::vector<Point>& input_points, const std::vector<Po
     if (!in_face || !zero.attracting || (zero.type != SingularityType::node && zero.type != SingularityType::focus) ||
         zero.isotropy < options.min_isotropy)
       continue;
-    ++scan.singular;
+    ++stats.singular_faces;
     CenterPoint centre;
     centre.position = zero.position;
     centre.normal = normal;
@@ -155,7 +156,7 @@ FaceScan scan_faces(const std::vector<Point>& input_points, const std::vector<Po
       centre.radius += length(across(to, normal)) / 3;
     }
     if (!pointed_at) {
-      ++scan.vector_rejected;
+      ++stats.noise_rejected;
       continue;
     }
     scan.centers.push_back(centre);
@@ -163,7 +164,7 @@ FaceScan scan_faces(const std::vector<Point>& input_points, const std::vector<Po
   progress.finish();
   std::sort(scan.centers.begin(), scan.centers.end(),
             [](const CenterPoint& a, const CenterPoint& b) { return a.corners < b.corners; });
-  scan.seconds_faces = seconds_since(started);
+  stats.seconds_faces = seconds_since(started);
   return scan;
 }
 

@@ -25,14 +25,12 @@ struct CenterPoint {
 
 struct FaceScan {
   std::vector<CenterPoint> centers;  // ordered by corners
-  std::size_t duplicates = 0, tetrahedra = 0, inside = 0, faces = 0, cross_sections = 0, singular = 0;
-  std::size_t vector_rejected = 0;  // singular faces whose corners do not point at the zero
-  double seconds_delaunay = 0, seconds_faces = 0;
 };
 
-// The points with use[i] set, tetrahedrized. InputError when they span no volume (all on a plane
-// or a line).
+// The points with use[i] set, tetrahedrized; the counts and seconds of these stages go into
+// `stats` (noise_rejected: the singular faces whose corners do not point at the zero). InputError
+// when the points span no volume (all on a plane or a line).
 FaceScan scan_faces(const std::vector<Point>& points, const std::vector<Point>& inward, const std::vector<char>& use,
-                    const ExtractOptions& options, const ProgressCallback& progress);
+                    const ExtractOptions& options, ExtractStats& stats, const ProgressCallback& progress);
 
 }  // namespace meshloom::centerline::extraction

@@ -1,6 +1,8 @@
 #pragma once
-// 3-vector arithmetic on centerline::Point for the extraction's private files.
+// 3-vector arithmetic on centerline::Point, and a median, for the extraction's private files.
+#include <algorithm>
 #include <cmath>
+#include <vector>
 
 #include "meshloom/centerline/tree.hpp"
 
@@ -22,5 +24,13 @@ inline Point unit(const Point& a) {
 }
 // The part of a perpendicular to the unit vector n.
 inline Point across(const Point& a, const Point& n) { return a - (a | n) * n; }
+
+// The median (the upper one of an even count) of `values`, 0 for none.
+inline double median_of(std::vector<double> values) {
+  if (values.empty()) return 0;
+  auto mid = values.begin() + std::ptrdiff_t(values.size() / 2);
+  std::nth_element(values.begin(), mid, values.end());
+  return *mid;
+}
 
 }  // namespace meshloom::centerline::extraction

@@ -35,10 +35,7 @@ double median_spacing(const std::vector<Point>& points, std::size_t sample) {
     });
     if (best <= cell) nearest.push_back(best);
   }
-  if (nearest.empty()) return 0;
-  auto mid = nearest.begin() + std::ptrdiff_t(nearest.size() / 2);
-  std::nth_element(nearest.begin(), mid, nearest.end());
-  return *mid;
+  return median_of(std::move(nearest));
 }
 
 WallTest wall_test(const std::vector<Point>& points, const std::vector<Point>& inward, const PointGrid& grid,
