@@ -30,10 +30,13 @@ constexpr double kShortPieceReach = 1.0;
 // radii at most), and the center points closer than kFitFrom to it give way to a straight piece.
 // Nearer points lie in the junction's confusion; farther ones bend away on curved branches
 // (measured on Ys of 30-120 degrees, curved daughters and the tree phantom: 0.75-2 radii gave
-// branch points within 0.4 radii, exact on straight branches).
+// branch points within 0.4 radii, exact on straight branches; the moves were below 0.5 radii).
+// An axis needs kFitPoints center points (2 let a thin, noisy daughter's two points throw a
+// junction of the tree phantom 4 voxels off; 4 left too few on another).
 constexpr double kFitFrom = 0.75;
 constexpr double kFitTo = 2.0;
 constexpr double kMaxBranchPointMove = 1.5;
+constexpr std::size_t kFitPoints = 3;
 
 struct Dsu {
   std::vector<int> up;
@@ -282,7 +285,8 @@ std::size_t merge_branch_points(Forest& f, double factor) {
 }
 
 // The axis of a branch near its junction: the nodes of `path` (which starts at the junction) at
-// path distance [from, to] from it, as a centroid and a unit direction; false with fewer than 2.
+// path distance [from, to] from it, as a centroid and a unit direction; false with fewer than
+// kFitPoints.
 bool fit_axis(const Forest& f, const std::vector<int>& path, double from, double to, Point& centre, Point& direction) {
   std::vector<Point> use;
   double s = 0;
@@ -290,7 +294,7 @@ bool fit_axis(const Forest& f, const std::vector<int>& path, double from, double
     s += distance(f.x[std::size_t(path[k - 1])], f.x[std::size_t(path[k])]);
     if (s >= from && s <= to) use.push_back(f.x[std::size_t(path[k])]);
   }
-  if (use.size() < 2) return false;
+  if (use.size() < kFitPoints) return false;
   Eigen::Vector3d mean = Eigen::Vector3d::Zero();
   for (const Point& p : use) mean += Eigen::Vector3d(p[0], p[1], p[2]);
   mean /= double(use.size());
