@@ -111,7 +111,7 @@ ExtractResult extract_centerlines(const std::vector<Point>& points, const std::v
   st.points = points.size();
 
   // Step 1: the wall test, then tetrahedra, inside test, cross-section faces and their zeros.
-  double spacing = median_spacing(points);
+  const double spacing = median_spacing(points);
   require(spacing > 0, "extract_centerlines: the points have no near neighbours (all in one place?)");
   st.point_spacing = spacing;
   const PointGrid grid(points, kWallReach * spacing);
@@ -128,7 +128,7 @@ ExtractResult extract_centerlines(const std::vector<Point>& points, const std::v
   if (points.size() - st.outliers_removed < kMinPoints)
     throw MeshingError("centerlines: only " + std::to_string(points.size() - st.outliers_removed) + " of the " +
                        std::to_string(points.size()) + " points pass the wall test (vectors that agree with their "
-                       "neighbours along the wall); are the vectors normals of the wall?");
+                       "neighbours along the wall); are the vectors normals of the wall?" + outward);
   st.seconds_wall = seconds_since(started);
   FaceScan scan = scan_faces(points, inward, use, options, st, progress);
   if (st.inside_tetrahedra == 0)

@@ -348,6 +348,7 @@ TEST(ExtractCenterlines, BadInputIsAnInputErrorNamingTheProblem) {
     in.push_back({-std::cos(a), -std::sin(a), 0});
   }
   expect(flat, in, o, "span no volume");
+  expect(std::vector<Point>(30, Point{1, 2, 3}), std::vector<Point>(30, Point{1, 0, 0}), o, "no near neighbours");
 }
 
 TEST(ExtractCenterlines, NoCenterlineIsAMeshingErrorSayingWhy) {
