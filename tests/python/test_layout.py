@@ -103,3 +103,12 @@ def test_the_readme_map_names_files_that_exist():
                         f"README map: {name} ({row[:40]}...)"
                     checked += 1
     assert checked > 30
+
+
+def test_python_test_files_have_unique_names():
+    # The test folders are not packages, so pytest imports each file by its bare name: two files of
+    # one name in different areas stop collection on a clean checkout.
+    seen: dict[str, list[str]] = {}
+    for path in (REPO / "tests" / "python").rglob("test_*.py"):
+        seen.setdefault(path.name, []).append(str(path.relative_to(REPO)))
+    assert not {name: paths for name, paths in seen.items() if len(paths) > 1}
