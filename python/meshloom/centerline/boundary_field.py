@@ -99,7 +99,7 @@ class BoundaryField:
     info: dict = field(default_factory=dict)
 
     def __len__(self) -> int:
-        return int(len(self.points))
+        return len(self.points)
 
     def report(self) -> dict:
         """JSON-able summary: counts, root, ends, info."""
@@ -368,8 +368,8 @@ def image_boundary_field(volume: Volume, seeds, *, seeds_in: str = "physical", l
     if seeds_in == "physical":
         root = np.asarray(seeds, dtype=np.float64).reshape(-1, 3)[0].copy()
     info = {"thresholds": None if thresholds is None else [float(v) if np.isfinite(v) else None for v in thresholds],
-            "bright_vessel": bright, "mask_voxels": int(np.count_nonzero(inside)), "image_points": int(len(found)),
-            "band_points": int(len(keep)), "dropped_pointing_out": int(len(keep) - len(points)),
+            "bright_vessel": bright, "mask_voxels": int(np.count_nonzero(inside)), "image_points": len(found),
+            "band_points": len(keep), "dropped_pointing_out": int(len(keep) - len(points)),
             "border_contacts_skipped": len(skipped), "border_contacts_skipped_first": skipped[:5],
             "seconds": seconds}
     return BoundaryField(points, inward, root, ends, "image", volume.with_data(inside.astype(np.uint8)), info)
@@ -430,7 +430,7 @@ def surface_boundary_field(surface: TriangleSurface, *, spacing_mm: float | None
             start += len(end.rim)
     seconds["field"] = time.perf_counter() - started
     root = ends[0].centre.copy() if ends else None
-    info = {"units": units, "vertices": int(len(shape.points)), "triangles": int(len(shape.triangles)),
+    info = {"units": units, "vertices": len(shape.points), "triangles": len(shape.triangles),
             "components": oriented.components, "components_dropped": dropped, "triangles_flipped": oriented.flipped,
             "cap_triangles_removed": caps,
             "closed": not ends, "spacing_mm": spacing_mm, "seconds": seconds}

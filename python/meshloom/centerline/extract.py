@@ -133,7 +133,7 @@ def _join_ends(tree: CenterlineTree, ends) -> tuple[CenterlineTree, list[dict]]:
     points, radius = list(tree.points), list(tree.radius)
     branches = [list(b) for b in tree.branches]
     ends_of = {int(tree.branches[tree.root][0]): (tree.root, "start")}
-    has_daughter = set(int(p) for p in tree.parent if p >= 0)
+    has_daughter = {int(p) for p in tree.parent if p >= 0}
     for b, run in enumerate(tree.branches):
         if b not in has_daughter:
             ends_of.setdefault(int(run[-1]), (b, "end"))

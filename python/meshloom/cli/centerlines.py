@@ -11,16 +11,16 @@ from .options import add_seed_arguments, seeds
 # The extraction's options on the command line: flag -> (keyword, type, help with unit and default).
 EXTRACTION = {
     "--cross-section-threshold": ("cross_section_threshold", float,
-                                  "a tetrahedron face is a cross-section candidate when |n_face . v| is below this at "
+                                  ("a tetrahedron face is a cross-section candidate when |n_face . v| is below this at "
                                   "its three corners (the cosine between the face's normal and the wall vectors; "
-                                  "smaller is stricter) [0.3]"),
+                                  "smaller is stricter) [0.3]")),
     "--min-directions": ("min_directions", int,
-                         "noise rule: a center point counts when wall points point at it from at least this many of "
-                         "the angular sectors around it [3 of 8]"),
+                         ("noise rule: a center point counts when wall points point at it from at least this many of "
+                         "the angular sectors around it [3 of 8]")),
     "--gap-distance": ("gap_distance", float, "line ends join lines within this many local radii [3]"),
     "--spur-length": ("spur_length", float, "side branches shorter than this many local radii are removed [1.5]"),
-    "--spacing": ("spacing", float, "mm between the output centerline points (0: the wall points' median "
-                                    "spacing) [0]"),
+    "--spacing": ("spacing", float, ("mm between the output centerline points (0: the wall points' median "
+                                    "spacing) [0]")),
 }
 
 
