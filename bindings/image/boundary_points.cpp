@@ -10,6 +10,37 @@ namespace meshloom::bindings {
 
 void bind_image_boundary_points(py::module_& m) {
   using Float = py::array_t<float, py::array::c_style | py::array::forcecast>;
+  m.def("cylinder_radius_from_peak", [](const py::array_t<double, py::array::c_style | py::array::forcecast>& peak) {
+    py::array_t<double> out(peak.request().shape);
+    const double* in = peak.data();
+    double* to = out.mutable_data();
+    for (py::ssize_t n = 0; n < peak.size(); ++n) to[n] = image::cylinder_radius_from_peak(in[n]);
+    return out;
+  }, py::arg("peak_over_sigma"), "image::cylinder_radius_from_peak, elementwise");
+  m.def("correct_for_curvature", [](const py::array_t<double, py::array::c_style | py::array::forcecast>& points,
+                                    const py::array_t<double, py::array::c_style | py::array::forcecast>& normals,
+                                    std::vector<double> mean_curvature, std::vector<double> width) {
+    if (points.ndim() != 2 || points.shape(1) != 3 || normals.ndim() != 2 || normals.shape(1) != 3)
+      throw InputError("points and normals must be (n, 3) arrays");
+    image::BoundaryPoints b;
+    const std::size_t n = std::size_t(points.shape(0));
+    if (std::size_t(normals.shape(0)) != n) throw InputError("points and normals differ in number");
+    b.points.resize(n);
+    b.normals.resize(n);
+    for (std::size_t p = 0; p < n; ++p)
+      for (int c = 0; c < 3; ++c) {
+        b.points[p][c] = points.at(p, c);
+        b.normals[p][c] = normals.at(p, c);
+      }
+    b.mean_curvature = std::move(mean_curvature);
+    b.width = std::move(width);
+    image::correct_for_curvature(b);
+    std::vector<double> out(3 * n);
+    for (std::size_t p = 0; p < n; ++p)
+      for (int c = 0; c < 3; ++c) out[3 * p + c] = b.points[p][c];
+    return adopt(std::move(out), {py::ssize_t(n), 3});
+  }, py::arg("points"), py::arg("normals"), py::arg("mean_curvature"), py::arg("width"),
+     "image::correct_for_curvature: the points (n, 3) moved out along their normals");
   m.def("boundary_points", [](const py::array& gi, const py::array& gj, const py::array& gk,
                               std::array<double, 3> spacing, std::array<double, 3> origin,
                               std::array<double, 9> direction, double threshold, const std::string& fit,

@@ -3,7 +3,9 @@
 #include <algorithm>
 #include <cmath>
 #include <cstddef>
+#include <stdexcept>
 #include <string>
+#include <vector>
 
 #include "internal/parallel.hpp"
 #include "meshloom/errors.hpp"
@@ -48,6 +50,32 @@ double cylinder_peak_radius(double rho) {
   return 0.5 * (lo + hi);
 }
 
+double cylinder_radius_from_peak(double peak) {
+  require(std::isfinite(peak) && peak >= 0, "cylinder_radius_from_peak: the peak / sigma must be finite and >= 0");
+  constexpr double step = 0.005, top = 20;
+  // r*(rho) at rho = 0, step, ..., top: rises from 1 (checked once, so the interpolation is an inverse).
+  static const std::vector<double> forward = [] {
+    std::vector<double> r(std::size_t(std::lround(top / step)) + 1);
+    for (std::size_t n = 0; n < r.size(); ++n) r[n] = cylinder_peak_radius(double(n) * step);
+    for (std::size_t n = 1; n < r.size(); ++n)
+      if (!(r[n] > r[n - 1])) throw std::logic_error("cylinder_peak_radius is not increasing");
+    return r;
+  }();
+  if (peak <= forward.front()) return 0.0;
+  if (peak >= forward.back()) {
+    // Newton on rho - 1/(2 rho) + 1/(8 rho^3) = peak, from its first-order inverse.
+    double rho = peak + 1 / (2 * peak);
+    for (int it = 0; it < 8; ++it) {
+      const double f = rho - 1 / (2 * rho) + 1 / (8 * rho * rho * rho) - peak;
+      rho -= f / (1 + 1 / (2 * rho * rho) - 3 / (8 * rho * rho * rho * rho));
+    }
+    return rho;
+  }
+  const std::size_t n = std::size_t(std::upper_bound(forward.begin(), forward.end(), peak) - forward.begin());
+  const double f = (peak - forward[n - 1]) / (forward[n] - forward[n - 1]);
+  return (double(n - 1) + f) * step;
+}
+
 CylinderPeakShift max_cylinder_peak_shift() {
   // rho - r*(rho) rises from -1 at rho = 0 to one maximum and decays as 1 / (2 rho): golden section.
   static const CylinderPeakShift best = [] {
@@ -64,6 +92,25 @@ CylinderPeakShift max_cylinder_peak_shift() {
     return CylinderPeakShift{rho, shift_at(rho)};
   }();
   return best;
+}
+
+void correct_for_curvature(BoundaryPoints& result) {
+  const std::size_t total = result.points.size();
+  if (result.normals.size() != total || result.mean_curvature.size() != total || result.width.size() != total)
+    throw InputError("correct_for_curvature: points, normals, mean curvatures and widths differ in number");
+  if (total == 0) return;
+  // One blur for the whole image (scanner plus filter): the median width, robust to noisy fits.
+  std::vector<double> widths = result.width;
+  std::nth_element(widths.begin(), widths.begin() + widths.size() / 2, widths.end());
+  const double blur = widths[widths.size() / 2];
+  // Thin vessels: the first-order shift blur^2 * H overshoots (1/H is near the blur there), so it
+  // is capped at its value on the cylinder with the largest true shift (see BoundaryOptions).
+  const CylinderPeakShift worst = max_cylinder_peak_shift();
+  const double cap = blur / (2 * cylinder_peak_radius(worst.radius_over_sigma));
+  for (std::size_t p = 0; p < total; ++p) {
+    const double shift = std::min(blur * blur * result.mean_curvature[p], cap);
+    for (int c = 0; c < 3; ++c) result.points[p][c] += shift * result.normals[p][c];
+  }
 }
 
 BoundaryPoints boundary_points(const float* gi, const float* gj, const float* gk, const VoxelGeometry& g,
@@ -206,20 +253,7 @@ BoundaryPoints boundary_points(const float* gi, const float* gj, const float* gk
     result.mean_curvature.insert(result.mean_curvature.end(), s.mean_curvature.begin(), s.mean_curvature.end());
     result.width.insert(result.width.end(), s.width.begin(), s.width.end());
   }
-  if (options.correct_curvature && total > 0) {
-    // One blur for the whole image (scanner plus filter): the median width, robust to noisy fits.
-    std::vector<double> widths = result.width;
-    std::nth_element(widths.begin(), widths.begin() + widths.size() / 2, widths.end());
-    const double blur = widths[widths.size() / 2];
-    // Thin vessels: the first-order shift blur^2 * H overshoots (1/H is near the blur there), so it
-    // is capped at its value on the cylinder with the largest true shift (see BoundaryOptions).
-    const CylinderPeakShift worst = max_cylinder_peak_shift();
-    const double cap = blur / (2 * cylinder_peak_radius(worst.radius_over_sigma));
-    for (std::size_t p = 0; p < total; ++p) {
-      const double shift = std::min(blur * blur * result.mean_curvature[p], cap);
-      for (int c = 0; c < 3; ++c) result.points[p][c] += shift * result.normals[p][c];
-    }
-  }
+  if (options.correct_curvature) correct_for_curvature(result);
   return result;
 }
 

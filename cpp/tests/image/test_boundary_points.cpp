@@ -145,6 +145,16 @@ TEST(BoundaryPoints, CurvatureCorrectionOnABlurredBall) {
   o.threshold = 0.05;
   const BoundaryPoints b = boundary_points(f.gi.data(), f.gj.data(), f.gk.data(), g, o);
   expect_on_sphere(b, centre, radius, 0.05);
+  // The correction applied afterwards moves the uncorrected points to the same places.
+  BoundaryOptions off = o;
+  off.correct_curvature = false;
+  BoundaryPoints later = boundary_points(f.gi.data(), f.gj.data(), f.gk.data(), g, off);
+  correct_for_curvature(later);
+  ASSERT_EQ(later.points.size(), b.points.size());
+  for (std::size_t p = 0; p < b.points.size(); ++p)
+    for (int c = 0; c < 3; ++c) EXPECT_DOUBLE_EQ(later.points[p][c], b.points[p][c]);
+  later.width.pop_back();
+  EXPECT_THROW(correct_for_curvature(later), InputError);
 }
 
 TEST(BoundaryPoints, AnisotropicSpacingAndRotatedAxes) {
@@ -211,6 +221,19 @@ TEST(BoundaryPoints, CylinderPeakRadiusIsTheMaximumOfTheBlurredProfile) {
   EXPECT_GT(1.5 - cylinder_peak_radius(1.5), 0);
   EXPECT_THROW(cylinder_peak_radius(-1.0), InputError);
   EXPECT_THROW(cylinder_peak_radius(std::numeric_limits<double>::quiet_NaN()), InputError);
+}
+
+TEST(BoundaryPoints, CylinderRadiusFromPeakInvertsThePeakRadius) {
+  for (double rho : {0.1, 0.3, 0.6, 0.96, 1.2, 2.0, 3.7, 8.0, 19.9, 20.1, 45.0}) {
+    EXPECT_NEAR(cylinder_radius_from_peak(cylinder_peak_radius(rho)), rho, rho < 0.5 ? 1e-3 : 1e-5) << rho;
+  }
+  // A peak at or inside one sigma: no cylinder blurs to it.
+  EXPECT_EQ(cylinder_radius_from_peak(1.0), 0.0);
+  EXPECT_EQ(cylinder_radius_from_peak(0.4), 0.0);
+  // Wide cylinders: the peak's first-order inward shift is undone.
+  EXPECT_NEAR(cylinder_radius_from_peak(30.0), 30.0 + 1 / 60.0, 1e-4);
+  EXPECT_THROW(cylinder_radius_from_peak(-0.1), InputError);
+  EXPECT_THROW(cylinder_radius_from_peak(std::numeric_limits<double>::infinity()), InputError);
 }
 
 TEST(BoundaryPoints, MaxCylinderPeakShiftBoundsEveryRadius) {

@@ -20,7 +20,13 @@ From an image (the seed's chapter: the gradient directions at the sub-voxel boun
 2. meshloom.image.boundary_points on the image cropped to the segmentation (plus the filter's
    reach), kept where their voxel lies within a voxel of the mask's boundary (a voxel with both
    vessel and background in its 3 x 3 x 3 neighbourhood): clutter, other vessels and noise are
-   dropped;
+   dropped. As the band keeps the noise away, the gradient threshold is WALL_THRESHOLD_FRACTION of
+   boundary_points' default (a quarter of the strongest walls' magnitude): the walls of vessels 2-3
+   voxels across, dimmed by partial volume, count. The points are the magnitude peaks, without the
+   curvature correction: ``info["blur_mm"]``, the median profile width (scanner and filter), lets
+   the radii be corrected by the exact blur model of a cylinder instead
+   (meshloom.image.cylinder_radius_from_peak), which holds for vessels down to the blur's width,
+   where the first-order shift overshoots (the ends' radii here, the centerlines' in extract);
 3. inward: boundary_points' normals point from bright to dark, out of a bright vessel. The mask
    decides: the vessel is bright when, for most points, the mask (interpolated) is higher a voxel
    behind the normal than a voxel ahead of it; a point whose vector then points out of the mask
@@ -62,7 +68,8 @@ import numpy as np
 
 from .._arrays import positive_number
 from .._core import InputError
-from ..image.boundary_points import boundary_points
+from ..image.boundary_points import (boundary_points, curvature_corrected, cylinder_radius_from_peak, default_threshold,
+                                     image_gradient)
 from ..image.region_growing import connected_threshold, estimate_thresholds, seed_voxels
 from ..image.volume import Volume
 from ..progress import ProgressArg
@@ -72,9 +79,12 @@ from ..surface.open_ends import OpenEnd, boundary_loops, open_ends
 from ..surface.orientation import orient_outward
 from ..surface.triangle_surface import TriangleSurface, require_surface
 
-__all__ = ["BoundaryField", "boundary_field", "image_boundary_field", "surface_boundary_field",
+__all__ = ["WALL_THRESHOLD_FRACTION", "BoundaryField", "boundary_field", "image_boundary_field", "surface_boundary_field",
            "BACKGROUND_FRACTION", "END_MIN_VOXELS", "END_MIN_COSINE", "END_DEPTH", "THIN_RADIUS", "MIN_EDGE_COVERAGE"]
 
+# Of boundary_points' default gradient threshold (half the strongest walls'): within the band a quarter
+# of the strongest still lies 3x above the noise of 10 % noise (the tree phantom's gradients).
+WALL_THRESHOLD_FRACTION = 0.5
 BACKGROUND_FRACTION = 0.4  # a segmentation this large is the background (as pipeline.vessel_surface)
 END_MIN_VOXELS = 7         # a cross-section of a 3-voxel vessel: pi 1.5^2
 END_MIN_COSINE = 0.3       # the axis at most ~73 degrees from the border's normal
@@ -330,7 +340,10 @@ def image_boundary_field(volume: Volume, seeds, *, seeds_in: str = "physical", l
     started = time.perf_counter()
     crop = Volume(np.asarray(volume.data)[box], volume.spacing, volume.index_to_physical(lo.astype(float)),
                   volume.direction)
-    found = boundary_points(crop, sigma_mm, threshold, progress=progress)
+    gradient = image_gradient(crop, sigma)
+    if threshold is None:  # the band below keeps noise and clutter away: fainter walls may count
+        threshold = WALL_THRESHOLD_FRACTION * default_threshold(*gradient)
+    found = boundary_points(crop, sigma, threshold, correct_curvature=False, gradient=gradient, progress=progress)
     seconds["boundary_points"] = time.perf_counter() - started
 
     started = time.perf_counter()
@@ -350,7 +363,7 @@ def image_boundary_field(volume: Volume, seeds, *, seeds_in: str = "physical", l
                          f"{100 * len(keep) / max(wall, 1):.1f} %, a vessel has {100 * MIN_EDGE_COVERAGE:.0f} % or "
                          "more): it is background or noise; put the seed inside the vessel"
                          + ("" if thresholds is None else " or give lower/upper"))
-    points, normals = found.points[keep], found.normals[keep]
+    points, normals, corrected = found.points[keep], found.normals[keep], curvature_corrected(found)[keep]
     field = vessel.astype(np.float32)
     reach = float(spacing.max())
     ahead = _interpolate(field, crop.physical_to_index(points + reach * normals))
@@ -361,8 +374,14 @@ def image_boundary_field(volume: Volume, seeds, *, seeds_in: str = "physical", l
     points, inward = points[towards], inward[towards]
     if len(points) == 0:
         raise InputError("no boundary point's gradient points across the segmented vessel's wall")
-    _check_thickness(crop, vessel, points)
+    # The peaks of thin vessels crowd towards one blur from the axis, whatever their width; the
+    # corrected points keep the widths apart (THIN_RADIUS was measured on them).
+    _check_thickness(crop, vessel, corrected[towards])
+    blur = float(np.median(found.width[keep]))
     ends, skipped = _image_ends(volume, inside, points)
+    for end in ends:  # their radii are peak radii too: the vessel's, as the centerlines' are
+        end.radius = float(cylinder_radius_from_peak(end.radius, blur))
+        end.area = float(np.pi * end.radius ** 2)
     seconds["field"] = time.perf_counter() - started
     root = volume.index_to_physical(ijk[0].astype(float))
     if seeds_in == "physical":
@@ -370,6 +389,7 @@ def image_boundary_field(volume: Volume, seeds, *, seeds_in: str = "physical", l
     info = {"thresholds": None if thresholds is None else [float(v) if np.isfinite(v) else None for v in thresholds],
             "bright_vessel": bright, "mask_voxels": int(np.count_nonzero(inside)), "image_points": len(found),
             "band_points": len(keep), "dropped_pointing_out": int(len(keep) - len(points)),
+            "gradient_threshold": float(threshold), "blur_mm": blur,
             "border_contacts_skipped": len(skipped), "border_contacts_skipped_first": skipped[:5],
             "seconds": seconds}
     return BoundaryField(points, inward, root, ends, "image", volume.with_data(inside.astype(np.uint8)), info)

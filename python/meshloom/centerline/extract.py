@@ -38,6 +38,7 @@ from .._arrays import real_array
 from .._core import InputError
 from .._core import centerline as _centerline
 from ..progress import ProgressArg, progress_callback
+from ..image.boundary_points import cylinder_radius_from_peak
 from ..surface.triangle_surface import TriangleSurface
 from .boundary_field import BoundaryField, boundary_field, image_boundary_field, surface_boundary_field
 from .tree import CenterlineTree
@@ -121,6 +122,8 @@ def face_singularity(corners, vectors) -> FaceSingularity:
 # The front-ends' keywords (boundary_field), told apart from the extraction's OPTIONS.
 FIELD_OPTIONS = (set(inspect.signature(image_boundary_field).parameters)
                  | set(inspect.signature(surface_boundary_field).parameters)) - {"volume", "surface", "seeds", "progress"}
+# The least radius of an image's centerline, in blurs (see _vessel_radii).
+RADIUS_FLOOR = 0.25
 # An open end joins the tree end nearest its centre within this many of its radii.
 END_REACH = 3.0
 
@@ -168,14 +171,29 @@ def _join_ends(tree: CenterlineTree, ends) -> tuple[CenterlineTree, list[dict]]:
     return joined, records
 
 
+def _vessel_radii(tree: CenterlineTree, blur: float) -> CenterlineTree:
+    """``tree`` with its radii, the distances of an image's magnitude peaks from the line, turned into
+    the radii of the cylinders that blur to them (cylinder_radius_from_peak), at least RADIUS_FLOOR of
+    the blur: a peak within one blur of the line is a vessel thinner than the image resolves."""
+    peak = tree.radius
+    radius = np.maximum(cylinder_radius_from_peak(peak, blur), RADIUS_FLOOR * blur)
+    info = dict(tree.info, radius_model={"blur_mm": blur, "model": "solid cylinder blurred by a Gaussian",
+                                         "floored": int(np.count_nonzero(radius == RADIUS_FLOOR * blur))})
+    return CenterlineTree(tree.points, radius, tree.branches, tree.parent, info=info)
+
+
 def extract_from_field(field: BoundaryField, *, progress: ProgressArg = None, **options) -> CenterlineTree:
     """The centerline tree of a boundary field (meshloom.centerline.boundary_field): extract_from_points
-    on its points and inward vectors from its root, then each open end's centre joined to the tree
+    on its points and inward vectors from its root; an image's radii corrected for the blur
+    (_vessel_radii, ``tree.info["radius_model"]``); then each open end's centre joined to the tree
     end that reaches toward it (``tree.info["ends"]`` says which were joined, and why not).
     ``tree.info["boundary_field"]`` is the field's report."""
     if not isinstance(field, BoundaryField):
         raise InputError(f"field must be a meshloom.centerline.BoundaryField, got {type(field).__name__}")
     tree = extract_from_points(field.points, field.inward, root=field.root, progress=progress, **options)
+    blur = field.info.get("blur_mm")
+    if field.source == "image" and blur:
+        tree = _vessel_radii(tree, blur)
     tree, records = _join_ends(tree, field.ends)
     tree.info.update(ends=records, boundary_field=field.report())
     return tree

@@ -4,6 +4,7 @@ fuzzy connectedness, topology counts, skeletons, loop removal and Marching Tetra
 
     Volume(data, spacing, origin, direction)   .index_to_physical(ijk)  .physical_to_index(xyz)
     boundary_points(volume, sigma_mm=None, threshold=None) -> BoundaryPoints(points, normals, magnitude)
+    cylinder_radius_from_peak(peak_mm, blur_mm) -> radius: a blurred tube's radius from its wall's peak
     connected_threshold(volume, seeds, lower, upper, seeds_in="physical") -> Volume (uint8 mask)
     estimate_thresholds(volume, seeds, radius_mm=5.0) -> (lower, upper)
     fuzzy_connectedness(volume, seeds, threshold=0.5, mean=None, sigma=None) -> Volume (uint8 mask)
@@ -17,7 +18,8 @@ image-to-surface run in meshloom.pipeline.vessel_surface.
 """
 from __future__ import annotations
 
-from .boundary_points import BoundaryPoints, boundary_points, image_gradient
+from .boundary_points import (BoundaryPoints, boundary_points, curvature_corrected, cylinder_radius_from_peak,
+                              image_gradient)
 from .fuzzy_connectedness import estimate_fuzzy_affinity, fuzzy_connectedness, fuzzy_connectivity
 from .loop_removal import LoopRecord, LoopRemoval, remove_loops
 from .marching_tetrahedra import marching_tetrahedra
@@ -27,6 +29,7 @@ from .topology import MaskTopology, mask_topology
 from .volume import Volume
 
 __all__ = ["Volume", "marching_tetrahedra", "connected_threshold", "estimate_thresholds", "otsu_threshold",
-           "remove_diagonal_contacts", "BoundaryPoints", "boundary_points", "image_gradient",
+           "remove_diagonal_contacts", "BoundaryPoints", "boundary_points", "curvature_corrected",
+           "cylinder_radius_from_peak", "image_gradient",
            "remove_loops", "LoopRemoval", "LoopRecord", "skeletonize", "mask_topology", "MaskTopology",
            "fuzzy_connectedness", "fuzzy_connectivity", "estimate_fuzzy_affinity"]

@@ -18,12 +18,13 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .._arrays import non_negative_number, positive_number
+from .._arrays import non_negative_number, positive_number, real_array
+from .._core import InputError
 from .._core import image as _image
 from ..progress import ProgressArg, progress_callback
 from .volume import Volume
 
-__all__ = ["BoundaryPoints", "boundary_points", "image_gradient", "default_threshold"]
+__all__ = ["BoundaryPoints", "boundary_points", "curvature_corrected", "cylinder_radius_from_peak", "default_threshold", "image_gradient"]
 
 # Default threshold: this fraction of the strongest walls' gradient magnitude, estimated as the
 # 99.99th percentile (robust to single hot voxels). The vessel walls are the sharpest, highest-contrast
@@ -122,7 +123,7 @@ def default_threshold(grad_i, grad_j, grad_k) -> float:
 
 def boundary_points(volume, sigma_mm: float | None = None, threshold: float | None = None, *,
                     fit: str = FIT, correct_curvature: bool = CORRECT_CURVATURE,
-                    progress: ProgressArg = None) -> BoundaryPoints:
+                    gradient=None, progress: ProgressArg = None) -> BoundaryPoints:
     """Sub-voxel boundary points of ``volume`` (a meshloom Volume, or a 3-D array [k, j, i] with
     unit spacing) with unit normals from bright to dark and the gradient magnitude per point.
 
@@ -132,11 +133,12 @@ def boundary_points(volume, sigma_mm: float | None = None, threshold: float | No
     ``fit``: "parabola" (the chapter's, through the three magnitudes) or "gaussian" (the parabola
     through their logarithms: exact for a blurred edge's Gaussian profile). ``correct_curvature``:
     move each point out by width^2 x mean curvature, the inward shift of the magnitude peak on a
-    blurred curved wall (sigma^2 / (2 R) on a tube of radius R).
+    blurred curved wall (sigma^2 / (2 R) on a tube of radius R). ``gradient``: image_gradient(volume,
+    sigma_mm) if the caller has it already (it is not checked against the volume).
     """
     volume = _check_volume(volume)
     sigma = max(volume.spacing) if sigma_mm is None else positive_number(sigma_mm, "sigma_mm (mm)")
-    grad_i, grad_j, grad_k = image_gradient(volume, sigma)
+    grad_i, grad_j, grad_k = image_gradient(volume, sigma) if gradient is None else gradient
     if threshold is None:
         threshold = default_threshold(grad_i, grad_j, grad_k)
     else:
@@ -146,3 +148,26 @@ def boundary_points(volume, sigma_mm: float | None = None, threshold: float | No
             grad_i, grad_j, grad_k, [float(v) for v in volume.spacing], [float(v) for v in volume.origin],
             volume.direction.ravel().tolist(), threshold, str(fit), bool(correct_curvature), callback)
     return BoundaryPoints(*arrays)
+
+
+def curvature_corrected(found: BoundaryPoints) -> np.ndarray:
+    """The points of ``found`` (boundary_points with ``correct_curvature=False``) where the curvature
+    correction would have put them (C++ image::correct_for_curvature): (n, 3) mm."""
+    if not isinstance(found, BoundaryPoints):
+        raise InputError(f"found must be meshloom.image.BoundaryPoints, got {type(found).__name__}")
+    return _image.correct_for_curvature(found.points, found.normals, found.mean_curvature, found.width)
+
+
+def cylinder_radius_from_peak(peak_mm, blur_mm: float) -> np.ndarray:
+    """The radius (mm) of the solid cylinder whose wall, blurred by a Gaussian of ``blur_mm`` (scanner
+    and derivative filter together: the median ``width`` of boundary points), has its gradient
+    magnitude peak at ``peak_mm`` from the axis: the exact inverse of the blur model the curvature
+    correction rests on (C++ image::cylinder_radius_from_peak). Wide vessels gain blur^2 / (2 R);
+    vessels near the blur's width, whose peak lies *outside* the wall, shrink; a peak within one blur
+    of the axis gives 0. InputError for a blur that is not positive or a negative peak."""
+    blur = positive_number(blur_mm, "blur_mm (mm)")
+    peak = real_array(peak_mm, "peak_mm")
+    if np.any(peak < 0):
+        raise InputError("peak_mm: distances from the axis cannot be negative")
+    radius = blur * _image.cylinder_radius_from_peak(peak / blur)
+    return radius.reshape(np.shape(peak_mm))  # a number gives a 0-d array, as numpy's functions do

@@ -1,8 +1,8 @@
 """``make demo`` / ``meshloom demo``: every structured example of lectures 3.1-3.4 plus a
 multi-block job, lecture 3.4's Dirichlet against periodic cut, the airfoil grids (one read from a
 Selig file, its first cell from y+) and cascade grids, lecture 3.3's successive layers, and the
-vessel phantoms taken from image to surface, written with quality or topology reports and
-pictures into one folder."""
+vessel phantoms taken from image to surface and to centerlines with their reconstruction, written
+with quality, topology or morphometry reports and pictures into one folder."""
 from __future__ import annotations
 
 import json
@@ -32,6 +32,7 @@ from ..structured.elliptic import elliptic
 from ..structured.quality import cut_kink, grid_quality
 from . import case_figures
 from .jobs import load_job, run_job
+from .centerline_run import centerline_files, run_centerlines
 from .vessel_surface import extract_vessel_surface
 
 
@@ -255,10 +256,11 @@ def _cfd_cases(folder: Path) -> list[tuple]:
     return rows
 
 
-def _vessel_cases(folder: Path) -> list[tuple]:
+def _vessel_cases(folder: Path) -> tuple[list[tuple], dict]:
     """Image to vessel surface (issue 4): the bundled phantoms (generated, with their exact
-    geometry) segmented, freed of loops and turned into surfaces, with pictures and a topology report."""
-    rows = []
+    geometry) segmented, freed of loops and turned into surfaces, with pictures and a topology report.
+    Returns the table rows and the phantoms by name (the centerline cases reuse them)."""
+    rows, phantoms = [], {}
     cases = [
         ("vessel-tree", dict(kind="tree"), "vascular tree phantom 256 x 256 x 160, 0.3 x 0.3 x 0.4 mm, noise 5 %"),
         ("vessel-kissing", dict(kind="kissing", shape=(128, 144, 112)),
@@ -266,7 +268,7 @@ def _vessel_cases(folder: Path) -> list[tuple]:
     ]
     for name, kw, what in cases:
         start = time.perf_counter()
-        phantom = make_phantom(**kw)
+        phantom = phantoms[name] = make_phantom(**kw)
         phantom.write(folder / f"{name}-image.nii.gz")
         result = extract_vessel_surface(phantom.volume, phantom.truth.seed_point, truth=phantom.truth)
         write_surface(folder / f"{name}.vtp", result.surface)
@@ -280,6 +282,31 @@ def _vessel_cases(folder: Path) -> list[tuple]:
                      report["loops"]["loops_cut"], time.perf_counter() - start, what))
         print(f"  {name:20s} {report['triangles']:>9,} triangles  genus {report['genus']}  "
               f"{rows[-1][4]} loop(s) cut  RMS to the exact surface {rows[-1][3]:.3f} voxel")
+    return rows, phantoms
+
+
+def _centerline_cases(folder: Path, phantoms: dict) -> list[tuple]:
+    """Centerlines, radii, branch graph and reconstruction (issue 15, chapter 7.3) of the tree phantom
+    and of a Y bifurcation with 0.25 mm voxels (the benchmark's case), each scored against its exact
+    axes, with the two pictures, the segment table and the report."""
+    y = make_phantom("y", shape=(128, 128, 160), spacing=(0.25, 0.25, 0.25))
+    y.write(folder / "centerlines-y-image.nii.gz")
+    cases = [("centerlines-y", y, "Y bifurcation 128 x 128 x 160, 0.25 mm, 60 deg between the daughters"),
+             ("centerlines-tree", phantoms["vessel-tree"], "the vessel-tree phantom's image, from its seed")]
+    rows = []
+    for name, phantom, what in cases:
+        files = centerline_files(folder / f"{name}.vtp", reconstruction=folder / f"{name}-reconstruction.vtp",
+                                 table=folder / f"{name}-segments.csv")
+        run = run_centerlines(phantom.volume, files, seeds=[phantom.truth.seed_point], truth=phantom.truth,
+                              progress=False)
+        truth = run.report["truth"]
+        found = truth["branch_points"]
+        angles = [abs(e) for m in found["matches"] for e in m["daughter_angle_errors_deg"] + m["parent_angle_errors_deg"]]
+        rows.append((name, run.report["branches"], f"{found['matched']} of {found['true']}", found["spurious"],
+                     truth["axis_distance_voxel"]["mean"], truth["radius_error"]["all"]["mean_percent"],
+                     float(np.median(angles)) if angles else float("nan"), run.report["seconds"]["extraction"], what))
+        print(f"  {name:20s} {rows[-1][1]:>9} branches  branch points {rows[-1][2]}  axis {rows[-1][4]:.3f} voxel  "
+              f"radius {rows[-1][5]:+.2f} %")
     return rows
 
 
@@ -319,7 +346,7 @@ def run_demo(folder: Path) -> Path:
                 f"branch cut is bent; with the cut held (Dirichlet) the grid lines turn {kink_d:.2f} deg where they "
                 f"cross it ({typical_d:.2f} deg elsewhere), solved as a periodic condition {kink_p:.2f} deg "
                 f"({typical_p:.2f} deg elsewhere): the kink is gone."]
-    vessels = _vessel_cases(folder)
+    vessels, phantoms = _vessel_cases(folder)
     summary += ["", "| vessel case | triangles | genus | RMS distance to the exact surface [voxel] | loops cut | seconds "
                 "| what |", "|---|---:|---:|---:|---:|---:|---|"]
     summary += [f"| {n} | {t:,} | {g} | {d:.3f} | {c} | {s:.1f} | {w} |" for n, t, g, d, c, s, w in vessels]
@@ -327,6 +354,19 @@ def run_demo(folder: Path) -> Path:
                 "NAME.vtp / NAME.stl (the surface), NAME-mip.png (maximum-intensity projection with the segmentation "
                 "outline), NAME.png (rendered surface), NAME-report.json / .txt (topology, loops cut, distance to the "
                 "exact surface)."]
+    centerlines = _centerline_cases(folder, phantoms)
+    summary += ["", "| centerline case | branches | branch points found | spurious | mean distance to the exact axis "
+                "[voxel] | mean radius error [%] | median angle error [deg] | seconds | what |",
+                "|---|---:|---:|---:|---:|---:|---:|---:|---|"]
+    summary += [f"| {n} | {b} | {f} | {sp} | {d:.3f} | {r:+.2f} | {a:.2f} | {s:.2f} | {w} |"
+                for n, b, f, sp, d, r, a, s, w in centerlines]
+    summary += ["", "Centerline cases: NAME.vtp (one polyline per branch: point array Radius in mm, cell arrays "
+                "BranchId and ParentBranchId), NAME-report.json (branches, bifurcations with their angles, the "
+                "segment table, timings, the errors against the exact axes), NAME-segments.csv, "
+                "NAME-reconstruction.vtp (the tree from truncated cones, one closed surface), NAME-mip.png (the "
+                "image's MIP with the centerlines coloured by radius) and NAME.png (the vessel surface translucent "
+                "with the centerlines and branch points). Errors are measured away from the branch points and ends; "
+                "angle errors are those of the bifurcation vectors fitted from 1 to 3 radii past each branch point."]
     write_text(folder / "summary.md", "\n".join(summary) + "\n")
     print(f"demo written to {folder.resolve()} (summary.md lists the cases)")
     return folder

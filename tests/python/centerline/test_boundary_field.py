@@ -10,7 +10,7 @@ import pytest
 import meshloom
 from meshloom.centerline.boundary_field import boundary_field, image_boundary_field, surface_boundary_field
 from meshloom.examples.phantoms import make_phantom
-from meshloom.image import Volume, boundary_points, connected_threshold
+from meshloom.image import Volume, boundary_points, connected_threshold, cylinder_radius_from_peak
 from meshloom.pipeline.vessel_surface import extract_vessel_surface
 from meshloom.surface import TriangleSurface, clip_by_plane
 
@@ -99,11 +99,17 @@ def test_image_points_lie_on_the_true_wall_with_vectors_into_the_vessel(case, re
     volume, truth, field = request.getfixturevalue(case)
     voxel = min(volume.spacing)
     assert len(field) > 500 and field.source == "image" and field.info["bright_vessel"]
-    distance = np.abs(truth.signed_distance(field.points)) / voxel
-    assert np.median(distance) < 0.15 and np.percentile(distance, 90) < 0.4 and distance.max() < 1.5
+    # The points are the magnitude peaks of the blurred walls: a cylinder of radius R blurred by
+    # the measured blur peaks where cylinder_radius_from_peak gives R back.
+    blur = field.info["blur_mm"]
+    assert 0.8 * max(volume.spacing) < blur < 2 * max(volume.spacing)
+    axis, radius = np.array([axis_distance(truth, p) for p in field.points]).T
+    error = np.abs(cylinder_radius_from_peak(axis, blur) - radius) / voxel
+    assert np.median(error) < 0.15 and np.percentile(error, 90) < 0.4
     assert np.allclose(np.linalg.norm(field.inward, axis=1), 1)
     agree = np.einsum("ij,ij->i", field.inward, inward_normal(truth, field.points))
     assert np.mean(agree > 0.9) > 0.95 and np.all(agree > 0)
+    assert field.info["gradient_threshold"] > 0
 
 
 def test_only_the_vessel_is_kept_not_the_clutter(tube):

@@ -71,6 +71,7 @@ def test_demo_writes_every_case(tmp_path):
     for case in ("two-ellipses", "triangle", "annulus", "pseudo-rectangular", "curved-box", "channel"):
         assert (tmp_path / f"{case}-quality.txt").exists()
     grid_table, vessel_table = summary.split("| vessel case |")
+    vessel_table, centerline_table = vessel_table.split("| centerline case |")
     rows = [line.split("|") for line in grid_table.splitlines() if line.startswith("| ") and "points" not in line]
     assert len(rows) == len(grids) and all(int(r[3]) == 0 for r in rows)  # no folded cells anywhere
     vessels = [line.split("|") for line in vessel_table.splitlines()[2:] if line.startswith("| ")]
@@ -83,6 +84,17 @@ def test_demo_writes_every_case(tmp_path):
         assert report["closed_manifold"] and report["genus"] == 0 and report["components"] == 1
         assert report["distance_to_truth"]["rms_voxel"] < 0.3
         assert (tmp_path / f"{case}.vtp").exists() and (tmp_path / f"{case}-image.truth.json").exists()
+    centerlines = [line.split("|") for line in centerline_table.splitlines()[2:] if line.startswith("| ")]
+    assert [r[1].strip() for r in centerlines] == ["centerlines-y", "centerlines-tree"]
+    assert centerlines[0][3].strip() == "1 of 1" and int(centerlines[0][4]) == 0  # the Y's one branch point
+    for case in ("centerlines-y", "centerlines-tree"):
+        for picture in (f"{case}.png", f"{case}-mip.png"):
+            assert (tmp_path / picture).read_bytes()[:8] == PNG
+        tree = io.read_centerlines(tmp_path / f"{case}.vtp")
+        report = json.loads((tmp_path / f"{case}-report.json").read_text())
+        assert report["branches"] == len(tree.branches) and report["truth"]["axis_distance_voxel"]["mean"] < 0.2
+        assert io.read_surface(tmp_path / f"{case}-reconstruction.vtp").is_closed_manifold()
+        assert (tmp_path / f"{case}-segments.csv").read_text().count("\n") == len(tree.branches) + 1
     assert Path(tmp_path / "curved-box.vts").exists() and Path(tmp_path / "channel.vtm").exists()
     report = json.loads((tmp_path / "naca0012-C-report.json").read_text())
     assert report["wall_orthogonality_max_deviation_deg"] < 0.5 and report["max_skew_deg"] < 8

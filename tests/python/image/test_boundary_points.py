@@ -1,5 +1,7 @@
 import numpy as np
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 import meshloom
 from meshloom.examples.phantoms import make_phantom
@@ -140,3 +142,53 @@ def test_progress_is_reported_and_interrupt_stops_the_kernel():
 
     with pytest.raises(KeyboardInterrupt):
         boundary_points(phantom.volume, progress=interrupt)
+
+
+def test_the_correction_applied_afterwards_puts_the_points_where_boundary_points_does():
+    from meshloom.image import curvature_corrected
+
+    phantom = tube(seed=3)
+    plain = boundary_points(phantom.volume, correct_curvature=False)
+    corrected = boundary_points(phantom.volume)
+    np.testing.assert_allclose(curvature_corrected(plain), corrected.points, atol=1e-12)
+    with pytest.raises(meshloom.InputError, match="BoundaryPoints"):
+        curvature_corrected(plain.points)
+
+
+def _blurred_cylinder_peak(radius, blur):
+    """Where the gradient magnitude of a solid cylinder blurred by ``blur`` peaks, by brute force on
+    the closed form (R / s^2) exp(-(r^2 + R^2) / (2 s^2)) I1(r R / s^2), scaled to avoid overflow."""
+    from scipy.special import ive
+
+    r = np.linspace(1e-6, radius + 4 * blur, 400_001)
+    x = r * radius / blur ** 2
+    log_magnitude = np.log(ive(1, x)) + x - r ** 2 / (2 * blur ** 2)
+    return r[np.argmax(log_magnitude)]
+
+
+@settings(max_examples=40, deadline=None)
+@given(radius=st.floats(0.3, 12.0), blur=st.floats(0.2, 1.5))
+def test_cylinder_radius_from_peak_inverts_the_blurred_cylinder(radius, blur):
+    from meshloom.image import cylinder_radius_from_peak
+
+    peak = _blurred_cylinder_peak(radius, blur)
+    # the brute-force peak is exact to its grid step; near the flat start of the map the inverse
+    # magnifies that step by 1 / (dr*/drho), ~3 at rho = 1, ~20 at rho = 0.3
+    slack = (radius + 4 * blur) / 400_000 * (30 if radius < blur else 3)
+    assert cylinder_radius_from_peak(peak, blur) == pytest.approx(radius, abs=slack + 1e-5 * blur)
+
+
+def test_cylinder_radius_from_peak_shapes_and_bad_input():
+    from meshloom.image import cylinder_radius_from_peak
+
+    assert np.shape(cylinder_radius_from_peak(2.0, 0.5)) == ()
+    values = cylinder_radius_from_peak(np.array([[0.1, 0.5], [1.0, 3.0]]), 0.5)
+    assert values.shape == (2, 2) and values[0, 0] == 0 and values[0, 1] == 0  # within one blur: nothing
+    assert np.all(np.diff(values.ravel()[1:]) > 0)
+    assert cylinder_radius_from_peak(3.0, 0.5) > 3.0  # wide vessels: the peak lies inside the wall
+    with pytest.raises(meshloom.InputError, match="blur_mm"):
+        cylinder_radius_from_peak(1.0, 0.0)
+    with pytest.raises(meshloom.InputError, match="negative"):
+        cylinder_radius_from_peak(-1.0, 0.5)
+    with pytest.raises(meshloom.InputError, match="NaN"):
+        cylinder_radius_from_peak(np.nan, 0.5)

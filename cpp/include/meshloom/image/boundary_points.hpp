@@ -40,6 +40,11 @@ struct BoundaryOptions {
   bool correct_curvature = true;
 };
 
+// The curvature correction of BoundaryOptions::correct_curvature, on points found without it: each
+// point moves out along its normal by median(width)^2 * H, capped as described there. InputError
+// when the arrays differ in length.
+void correct_for_curvature(BoundaryPoints& points);
+
 // The blur model of the curvature correction: a solid cylinder of radius R blurred by a Gaussian of
 // standard deviation sigma has the gradient magnitude
 //   |grad I|(r) = (R / sigma^2) exp(-(r^2 + R^2) / (2 sigma^2)) I1(r R / sigma^2)
@@ -48,6 +53,15 @@ struct BoundaryOptions {
 // 1 as rho -> 0 (the peak of a thin line's blur), rho - 1 / (2 rho) for large rho. InputError for a
 // negative or non-finite rho.
 double cylinder_peak_radius(double radius_over_sigma);
+
+// The inverse of cylinder_peak_radius: the radius (in units of sigma) of the solid cylinder whose
+// blurred magnitude peaks at `peak_over_sigma`. The peak of a blurred cylinder never lies closer
+// than one sigma to its axis, so a peak at or under 1 gives 0 (a line thinner than the blur
+// resolves). A table of the forward map (steps of 0.005, increasing), inverted by linear interpolation:
+// within 1e-5 sigma of the exact inverse above rho = 0.1; the asymptotic series beyond 20 sigma. Near a peak of 1 the map is flat (dr*/drho
+// ~ 0.3 at rho = 1): radii well under the blur come out with their peak's error magnified.
+// InputError for a negative or non-finite peak.
+double cylinder_radius_from_peak(double peak_over_sigma);
 
 // The largest inward shift of a blurred cylinder's magnitude peak: max over rho of
 // (rho - cylinder_peak_radius(rho)), in units of sigma (about 0.19), and the rho where it occurs (~2).
