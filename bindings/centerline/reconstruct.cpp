@@ -66,7 +66,7 @@ void bind_centerline_reconstruct(py::module_& m) {
                           "parent_angles"_a = b.parent_angles, "daughter_angles"_a = pairs));
     }
     return out;
-  }, py::arg("points"), py::arg("radius"), py::arg("branches"), py::arg("parent"), py::arg("fit_from") = 1.0,
+  }, py::arg("points"), py::arg("radius"), py::arg("branches"), py::arg("parent"), py::arg("fit_from") = 2.0,
      py::arg("fit_to") = 3.0,
      "Per branch point (dict): point, position (3,) mm, radius mm, fit_from / fit_to (mm), parent and daughters "
      "(dicts: branch, unit direction (3,), fit_begin, fit_end mm, shortened, radius mm), parent_angles (degrees, one "

@@ -225,8 +225,8 @@ TEST(BranchPointAngles, ASymmetricYHasItsConstructionAngles) {
     EXPECT_NEAR(b.daughter_angles[0].angle, angle, 1e-6);
     EXPECT_NEAR(b.parent_angles[0], angle / 2, 1e-6);
     EXPECT_NEAR(b.parent_angles[1], angle / 2, 1e-6);
-    EXPECT_NEAR(b.fit_from, 1, 1e-12);  // the defaults: 1 to 3 radii of 1 mm
-    EXPECT_NEAR(b.fit_to, 3, 1e-12);
+    EXPECT_NEAR(b.fit_from, 2, 1e-12);  // the defaults: 2 to 5 radii of 1 mm
+    EXPECT_NEAR(b.fit_to, 5, 1e-12);
     EXPECT_FALSE(b.daughters[0].shortened);
     EXPECT_NEAR(b.daughters[0].direction[1], std::sin(angle / 2 * kPi / 180), 1e-9);  // leaving the branch point
     EXPECT_NEAR(b.radius, 1, 1e-12);
@@ -277,16 +277,16 @@ TEST(BranchPointAngles, ATrifurcationHasAllThreePairs) {
       EXPECT_NEAR(angle, std::acos(c) * 180 / kPi, 1e-6);
     }
   }
-  EXPECT_NEAR(b.daughters[0].radius, 1.2 - 0.4 * (2.4 / 8), 1e-9);  // mean radius over 1.2 to 3.6 mm
+  EXPECT_NEAR(b.daughters[0].radius, 1.2 - 0.4 * (4.2 / 8), 1e-9);  // mean radius over 2.4 to 6 mm
 }
 
 TEST(BranchPointAngles, ABranchShorterThanTheFitIsFittedOverTheSameShareOfItsLength) {
   CenterlineTree t = y_tree(90);
-  t.branches[1].resize(3);  // the first daughter: 2 mm long, shorter than 3 radii (its other points unused)
+  t.branches[1].resize(3);  // the first daughter: 2 mm long, shorter than 5 radii (its other points unused)
   const auto b = branch_point_angles(t)[0];
   EXPECT_TRUE(b.daughters[0].shortened);
   EXPECT_NEAR(b.daughters[0].fit_end, 2, 1e-12);
-  EXPECT_NEAR(b.daughters[0].fit_begin, 2.0 / 3, 1e-12);
+  EXPECT_NEAR(b.daughters[0].fit_begin, 2 * 2.0 / 5, 1e-12);  // the window's share, 2/5 to 1, of its length
   EXPECT_FALSE(b.daughters[1].shortened);
   EXPECT_NEAR(b.daughter_angles[0].angle, 90, 1e-6);
   // A daughter of length 0 has no direction: NaN angles, not an error.

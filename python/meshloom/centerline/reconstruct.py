@@ -32,10 +32,13 @@ from ..files import atomic_write
 from ..progress import ProgressArg, progress_callback
 from ..surface.triangle_surface import TriangleSurface
 
-__all__ = ["MAX_EVALUATIONS", "Bifurcation", "BranchDirection", "SegmentTable", "bifurcations", "reconstruct",
+__all__ = ["FIT_FROM", "FIT_TO", "MAX_EVALUATIONS", "Bifurcation", "BranchDirection", "SegmentTable", "bifurcations", "reconstruct",
            "segments"]
 
 # The default bound on the reconstruction's work (ReconstructOptions::max_evaluations in C++).
+# The bifurcation vectors' fit window in radii past the branch point, as C++ BranchFitOptions has it
+# (the junction, where the centerline bends toward the branch point, left out).
+FIT_FROM, FIT_TO = 2.0, 5.0
 MAX_EVALUATIONS = 5e8
 
 # The table's columns, in order, with their units.
@@ -137,10 +140,10 @@ def _direction(d: dict) -> BranchDirection:
                            bool(d["shortened"]), float(d["radius"]))
 
 
-def bifurcations(tree, fit_from: float = 1.0, fit_to: float = 3.0) -> list[Bifurcation]:
+def bifurcations(tree, fit_from: float = FIT_FROM, fit_to: float = FIT_TO) -> list[Bifurcation]:
     """The branch points of ``tree`` with their directions and angles, in the tree's branch-point
     order. ``fit_from`` and ``fit_to``: the fit window in radii at the branch point (the defaults
-    leave out the junction, where a centerline bends toward the branch point). InputError for a
+    leave out the junction, where a centerline bends toward the branch point; see FIT_FROM). InputError for a
     malformed tree, ``fit_from < 0`` or ``fit_to <= fit_from``."""
     found = _centerline.branch_point_angles(*_arrays(tree), float(fit_from), float(fit_to))
     return [Bifurcation(int(b["point"]), np.asarray(b["position"]), float(b["radius"]), float(b["fit_from"]),

@@ -16,7 +16,7 @@ import numpy as np
 from .._core import centerline as _centerline
 from ..progress import ProgressArg
 from ..surface.triangle_surface import TriangleSurface
-from .reconstruct import MAX_EVALUATIONS, Bifurcation, SegmentTable
+from .reconstruct import FIT_FROM, FIT_TO, MAX_EVALUATIONS, Bifurcation, SegmentTable
 from .reconstruct import bifurcations as _bifurcations, reconstruct as _reconstruct, segments as _segments
 
 __all__ = ["BranchPoint", "CenterlineTree"]
@@ -83,7 +83,7 @@ class CenterlineTree:
         (meshloom.centerline.reconstruct.segments)."""
         return _segments(self)
 
-    def bifurcations(self, fit_from: float = 1.0, fit_to: float = 3.0) -> list[Bifurcation]:
+    def bifurcations(self, fit_from: float = FIT_FROM, fit_to: float = FIT_TO) -> list[Bifurcation]:
         """Per branch point the fitted directions and the angles between them, degrees
         (meshloom.centerline.reconstruct.bifurcations)."""
         return _bifurcations(self, fit_from, fit_to)

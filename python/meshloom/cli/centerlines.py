@@ -5,6 +5,7 @@ from __future__ import annotations
 from pathlib import Path
 
 from .._core import InputError
+from ..centerline.reconstruct import FIT_FROM, FIT_TO
 from ..io.surfaces import SURFACE_EXTENSIONS
 from .options import add_seed_arguments, seeds
 
@@ -52,9 +53,11 @@ def add_command(sub) -> None:
                    help="mm: lattice spacing of the reconstruction [a quarter of the smallest radius]")
     p.add_argument("--table", metavar="CSV", help="also write the segment table (one row per branch: length, "
                                                   "tortuosity, mean/min/max radius, volume, lateral area) as CSV")
-    p.add_argument("--fit", nargs=2, type=float, default=[1.0, 3.0], metavar=("FROM", "TO"),
+    p.add_argument("--fit", nargs=2, type=float, default=[FIT_FROM, FIT_TO], metavar=("FROM", "TO"),
                    help="bifurcation vectors: each branch's direction is the line fitted to its centerline from "
-                        "FROM to TO radii (the parent's at the branch point) past the branch point [1 3]")
+                        "FROM to TO radii (the parent's at the branch point) past the branch point (nearer, the "
+                        "junction bends the centerline) "
+                        f"[{FIT_FROM:g} {FIT_TO:g}]")
     p.add_argument("--units", default="mm", choices=["mm", "cm", "m", "um"],
                    help="length unit of a surface file's coordinates [mm]")
     for flag, (_, kind, text) in EXTRACTION.items():

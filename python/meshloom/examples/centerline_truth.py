@@ -28,6 +28,7 @@ import numpy as np
 
 from .._arrays import non_negative_number, positive_number, real_array
 from .._core import InputError
+from ..centerline.reconstruct import FIT_FROM, FIT_TO
 from ..centerline.tree import CenterlineTree
 
 __all__ = ["AxisDistance", "TrueBranchPoint", "axis_distance", "branch_points", "centerline_tree", "compare_centerlines",
@@ -295,7 +296,7 @@ def _angle_pairs(found_directions: np.ndarray, true_directions: np.ndarray) -> l
 
 
 def compare_centerlines(truth, tree: CenterlineTree, voxel_mm: float, *, branch_radii: float = 2.0,
-                        end_radii: float = 1.0, fit_from: float = 1.0, fit_to: float = 3.0) -> dict:
+                        end_radii: float = 1.0, fit_from: float = FIT_FROM, fit_to: float = FIT_TO) -> dict:
     """Score ``tree`` (extracted centerlines) against the phantom's exact axes, as issue 15 states
     its targets, measured at the tree's points away from branch points and ends (axis_distance with
     ``branch_radii``, ``end_radii``): the distance to the true axis in voxels of ``voxel_mm`` (mean,

@@ -22,6 +22,7 @@ import numpy as np
 from .._core import InputError
 from ..centerline.boundary_field import BoundaryField, boundary_field
 from ..centerline.extract import extract_from_field
+from ..centerline.reconstruct import FIT_FROM, FIT_TO
 from ..centerline.tree import CenterlineTree
 from ..examples.centerline_truth import compare_centerlines
 from ..examples.phantoms import PhantomTruth
@@ -133,7 +134,7 @@ def _json_safe(value):
 
 def run_centerlines(source, files: CenterlineFiles, *, seeds=None, seeds_in: str = "physical",
                     lower: float | None = None, upper: float | None = None, radius_mm: float = 5.0,
-                    units: str = "mm", fit_from: float = 1.0, fit_to: float = 3.0,
+                    units: str = "mm", fit_from: float = FIT_FROM, fit_to: float = FIT_TO,
                     resolution: float | None = None, truth: PhantomTruth | None = None, say: Say = None,
                     progress=None, **options) -> CenterlineRun:
     """The centerline tree of ``source`` (a Volume with ``seeds`` and the segmentation options of

@@ -366,7 +366,7 @@ def run_demo(folder: Path) -> Path:
                 "NAME-reconstruction.vtp (the tree from truncated cones, one closed surface), NAME-mip.png (the "
                 "image's MIP with the centerlines coloured by radius) and NAME.png (the vessel surface translucent "
                 "with the centerlines and branch points). Errors are measured away from the branch points and ends; "
-                "angle errors are those of the bifurcation vectors fitted from 1 to 3 radii past each branch point."]
+                "angle errors are those of the bifurcation vectors fitted from 2 to 5 radii past each branch point."]
     write_text(folder / "summary.md", "\n".join(summary) + "\n")
     print(f"demo written to {folder.resolve()} (summary.md lists the cases)")
     return folder

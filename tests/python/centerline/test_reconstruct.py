@@ -11,6 +11,7 @@ from hypothesis import strategies as st
 
 import meshloom
 from meshloom.centerline import CenterlineTree, bifurcations, reconstruct, segments
+from meshloom.centerline.reconstruct import FIT_FROM, FIT_TO
 from meshloom.surface import TriangleSurface
 
 
@@ -103,12 +104,12 @@ def test_the_table_writes_csv_and_the_tree_has_it_as_a_method(tmp_path):
 @pytest.mark.parametrize("angle", [30.0, 60.0, 90.0, 135.0])
 def test_a_symmetric_y_has_its_construction_angles(angle):
     [b] = bifurcations(star([unit(angle / 2), unit(-angle / 2)]))
-    assert b.point == 20 and b.radius == 1.0 and (b.fit_from, b.fit_to) == (1.0, 3.0)
+    assert b.point == 20 and b.radius == 1.0 and (b.fit_from, b.fit_to) == (FIT_FROM, FIT_TO)  # radii of 1 mm
     assert b.angle() == pytest.approx(angle, abs=0.5)
     assert b.parent_angles == pytest.approx((angle / 2, angle / 2), abs=0.5)
     np.testing.assert_allclose(b.parent.direction, [1, 0, 0], atol=1e-12)
     np.testing.assert_allclose(b.daughters[0].direction, unit(angle / 2), atol=1e-9)
-    assert not b.daughters[0].shortened and b.daughters[0].fit_begin == 1.0
+    assert not b.daughters[0].shortened and b.daughters[0].fit_begin == FIT_FROM
 
 
 def test_the_tree_method_takes_the_fit_window():
@@ -139,7 +140,7 @@ def test_a_branch_shorter_than_the_fit_uses_the_same_share_of_its_length():
                            tree.parent)
     [b] = bifurcations(short)
     d = b.daughters[0]
-    assert d.shortened and d.fit_end == pytest.approx(2.0) and d.fit_begin == pytest.approx(2.0 / 3)
+    assert d.shortened and d.fit_end == pytest.approx(2.0) and d.fit_begin == pytest.approx(2.0 * FIT_FROM / FIT_TO)
     assert b.angle() == pytest.approx(90.0, abs=1e-6)
 
 

@@ -62,11 +62,12 @@ std::vector<Segment> segment_table(const CenterlineTree& tree);
 // Where the directions at a branch point are fitted: along each branch, from fit_from to fit_to
 // times the radius at the branch point (the parent's last radius, which every branch there shares),
 // measured along the branch from the branch point (in the manner of VMTK's bifurcation vectors).
-// The defaults, 1 to 3 radii, leave out the junction itself, where the centerline bends toward the
-// branch point, and stay near it.
+// The defaults, 2 to 5 radii, leave out the junction, where the cross-sections stop being discs and
+// the centerline bends toward the branch point (on image phantoms with straight daughters, a fit
+// from 1 to 3 radii errs by 1-2.7 degrees, from 2 to 5 by 0.2), and stay near it.
 struct BranchFitOptions {
-  double fit_from = 1.0;  // radii; >= 0
-  double fit_to = 3.0;    // radii; > fit_from
+  double fit_from = 2.0;  // radii; >= 0
+  double fit_to = 5.0;    // radii; > fit_from
 };
 
 // The direction of one branch at a branch point: the least-squares line through the branch's
