@@ -149,7 +149,8 @@ SECTIONS = [("airfoil", "Airfoil grids"), ("elliptic", "Elliptic 2-D: control fu
             ("elliptic_3d_hold", "Elliptic 3-D held walls"),
             ("isosurface", "Iso-surfaces"),
             ("image", "Segmentation and boundary points"), ("loops", "Loop removal"),
-            ("fuzzy_pictures", "Fuzzy connectedness and pictures")]
+            ("fuzzy_pictures", "Fuzzy connectedness and pictures"),
+            ("centerlines", "Centerlines beside VMTK and kimimaro")]
 
 
 def run_sections(names: list[str], machine: str, output: str | None) -> int:
