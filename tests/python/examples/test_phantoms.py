@@ -61,6 +61,24 @@ def test_signed_distance_is_exact_for_a_tube():
     np.testing.assert_allclose(np.linalg.norm(grad, axis=1), 1.0, atol=1e-4)
 
 
+def test_signed_distance_at_the_axis_points_themselves():
+    # a query on a segment's first point sits exactly on the pruning bound: its cone must still count
+    truth = phantom_geometry("tree", (64, 64, 48), (0.5, 0.5, 0.6), seed=2)
+    np.testing.assert_allclose(truth.signed_distance(truth.points[:1]), -truth.radius[:1], atol=1e-12)
+    inside = truth.signed_distance(truth.points)
+    assert np.all(inside <= -truth.radius + 1e-12) and np.all(np.isfinite(inside))
+
+
+def test_truth_checks_its_parents():
+    truth = phantom_geometry("kissing", (64, 64, 48), (0.5, 0.5, 0.6))
+    with pytest.raises(meshloom.InputError, match="branch 1 has parent 5"):
+        PhantomTruth(truth.points, truth.radius, truth.branches, [-1, 5, 0], truth.closed)
+    moved = truth.points.copy()
+    moved[truth.branches[2, 0]] += 0.1
+    with pytest.raises(meshloom.InputError, match="branch 2 does not start at the last point of its parent branch 0"):
+        PhantomTruth(moved, truth.radius, truth.branches, truth.parent, truth.closed)
+
+
 def test_tapered_round_cones_match_the_union_of_spheres_outside():
     truth = phantom_geometry("tree", (64, 64, 48), (0.5, 0.5, 0.6), seed=2)
     a, b, ra, rb, _ = truth.segments()
@@ -129,6 +147,33 @@ def test_kissing_branches_are_separate_by_a_third_of_a_voxel():
     assert 0.1 / 0.3 == pytest.approx(1 / 3)  # a third of the 0.3 mm voxel
 
 
+def test_straight_tube_is_a_capsule_of_the_curved_tubes_length():
+    curved = phantom_geometry("tube", (60, 60, 50), (0.7, 0.7, 1.25))
+    straight = phantom_geometry("tube", (60, 60, 50), (0.7, 0.7, 1.25), arc=0)
+    a, b = straight.points[0], straight.points[-1]
+    assert np.linalg.norm(b - a) == pytest.approx(curved.info["length_mm"], rel=1e-12)
+    assert straight.info["volume_mm3"] == pytest.approx(curved.info["volume_mm3"], rel=1e-12)
+    r = straight.info["radius_mm"]
+    rng = np.random.default_rng(0)
+    p = a + rng.uniform(-0.1, 1.1, (2000, 1)) * (b - a) + rng.normal(0, r, (2000, 3))
+    np.testing.assert_allclose(straight.signed_distance(p), segment_distance(p, a[None], b[None])[:, 0] - r, atol=1e-12)
+    assert phantom_geometry("tube", (60, 60, 50), (0.7, 0.7, 1.25), arc=120).info == curved.info
+
+
+def test_tree_with_vessels_from_2_to_12_voxels_across():
+    spacing = (0.3, 0.3, 0.4)
+    truth = phantom_geometry("tree", (128, 128, 96), spacing, seed=1, diameters=(2, 12))
+    across = 2 * truth.radius / max(spacing)  # voxels of the coarsest spacing
+    assert across.max() == pytest.approx(12, rel=1e-12) and 2 - 1e-12 <= across.min() < 2.1
+    assert len(truth.branches) >= 7 and truth.cycles() == 0
+    assert truth.info["diameters_voxels"] == [2, 12]
+    for n, (start, stop) in enumerate(truth.branches):
+        assert np.all(np.diff(truth.radius[start:stop]) <= 0)
+        if truth.parent[n] >= 0:
+            assert truth.radius[start] < truth.radius[truth.branches[truth.parent[n], 1] - 1]
+    truth.centerline_tree()
+
+
 # ------------------------------------------------------------------------------------ the image
 
 def test_thresholded_tube_matches_the_analytic_volume():
@@ -193,6 +238,8 @@ def test_phantom_files_and_truth_round_trip(tmp_path):
 def test_bad_phantom_input(tmp_path):
     with pytest.raises(meshloom.InputError, match="unknown phantom kind 'liver'"):
         make_phantom("liver")
+    with pytest.raises(meshloom.InputError, match="phantom kind 'torus' has no parameter 'angle'"):
+        make_phantom("torus", (32, 32, 32), angle=30)
     with pytest.raises(meshloom.InputError, match="too small"):
         make_phantom("tree", (8, 64, 64))
     with pytest.raises(meshloom.InputError, match="spacing"):
