@@ -1,13 +1,22 @@
 """Centerline benchmark (issue 15): meshloom's centerlines side by side with VMTK's vmtkcenterlines
 on the same surface and with kimimaro's TEASAR skeleton of the same segmentation, on a Y phantom of
-0.25 mm voxels and on the 512 x 512 x 200 tree phantom, every tool's output measured the same way
-against the phantom's exact axis and radii.
+0.25 mm voxels and on the 512 x 512 x 200 tree phantom, every tool's output scored by one function
+against the phantom's exact axes and radii.
 
-Inputs. Each phantom is segmented and surfaced as `meshloom surface` does
+Inputs. make_phantom("y", 128 x 128 x 160, 0.25 mm: 2.6 M voxels, the issue's case; 60 degrees,
+Murray radii) and make_phantom("tree", 512 x 512 x 200, 0.3 x 0.3 x 0.4 mm), seed 0, default noise,
+blur and clutter. Each is segmented and surfaced as `meshloom surface` does
 (meshloom.pipeline.extract_vessel_surface from the truth's seed: connected-threshold region growing,
 loop removal, Marching Tetrahedra of the image restricted to the mask). The closed surface (.vtp,
-meshloom.io.write_surface) goes to VMTK and to meshloom's surface extraction, the mask to kimimaro,
-the image and the seed to meshloom's image extraction.
+meshloom.io.write_surface) goes to VMTK and to meshloom's surface extraction, the mask to kimimaro.
+meshloom's image extraction gets the image and the seed alone and segments it itself
+(meshloom.centerline.extract(volume, seed): thresholds estimated around the seed, boundary points,
+vector field, centerlines), as `meshloom centerlines IMAGE --seed` does.
+
+meshloom: meshloom.centerline.extract with its defaults, from the image and from the surface; from
+the surface once more with ``intersections=False`` (the front-end's self-intersection test skipped:
+VMTK tests nothing of the kind, so this row is the like-for-like time; the default row is what a
+user gets).
 
 Peers (benchmarks/peers.py: venvs of their own under build/peers/, made once from PyPI, pinned).
 VMTK runs in its own Python 3.12 process: vmtkcenterlines with `-seedselector pointlist` and no
@@ -21,39 +30,39 @@ vmtkcenterlinemerge. Then vmtkbranchextractor + vmtkcenterlinemerge give the bra
 MaximumInscribedSphereRadius), vmtkbifurcationreferencesystems + vmtkbifurcationvectors VMTK's own
 bifurcation vectors. kimimaro: skeletonize the mask with anisotropy = spacing, TEASAR scale 1.5 and
 const 1 voxel (invalidation ball 1.5 x the boundary distance + 1 voxel; the defaults are nm for
-neurons), fix_branching, no soma; radius: its boundary distance at the vertices.
+neurons), fix_branching, no soma; radius: its boundary distance at the vertices. The peers' graphs
+become CenterlineTrees (split at vertices of degree != 2, rooted at the end nearest the seed).
 
 Timing and memory. A fresh process per call, the tools taking turns (3 rounds on the Y, 2 on the
 tree), the best time kept. "seconds": the wall clock of the tool's own calls (VMTK: centerlines,
-branches, bifurcation vectors); "process s": the whole subprocess with interpreter start, imports
-and file input/output. Peak: growth of the resident set's high-water mark (VmHWM, reset when the
-input is loaded) during the calls, MiB and over the phantom image's bytes (float32); ru_maxrss
-would not do, as Linux carries it across exec from the large parent.
+branches, bifurcation vectors; meshloom: the one extract call); "process s": the whole subprocess
+with interpreter start, imports and file input/output. Peak: growth of the resident set's
+high-water mark over the resident set once the input is loaded (benchmarks/memory.py PeakGrowth in
+meshloom's process, the same VmHWM reset and reading in the peers' drivers, peers.PeakMeter),
+the least of the rounds, MiB and over the phantom image's bytes (float32).
 
-Errors, one measure for every tool (`_Truth` below, to be swapped for the phantoms' exact-truth
-helpers). Each centerline point is projected onto the true axis polylines: its axis distance and
-the true radius there. Only points whose projection lies more than 2 true radii from every true
-branch point and end count. Axis distance in voxels of the smallest spacing, mean and 95th
-percentile; radius error (r - r_true) / r_true, signed mean and RMS, over all vessels and over
-those >= 6 voxels across. Branches found: a true branch counts when 80 % of its interior axis
-samples (0.5 voxel apart) have a centerline point within max(radius, 1 voxel), out of the
-branches whose samples lie 80 % in the mask. Spurious ends: leaf branches longer than the local
-radius ending more than 3 radii (>= 2 voxels) from every end of the segmented tree. Bifurcations:
-those whose branches the mask holds and are >= 4 parent radii long; found when the tool has a
-branch point within 2 parent radii of the true one; each branch's direction is the principal axis
-of its polyline resampled over arc length [r, 3 r] from the branch point (r the true parent
-radius, the parent's pointing into the bifurcation), the same for the truth and every tool; the
-errors are |tool - truth| of each daughter's angle to the parent and of the angles between
-daughters, mean and max. "Own angles": the tool's own bifurcation vectors (VMTK:
-chords from the ends of its bifurcation region to the touching spheres' centres) against the same
-true angles; on curved branches part of that error is VMTK's other choice of where to measure.
+Errors: meshloom.examples.centerline_truth.compare_centerlines(truth, tree, voxel), the project's
+own scoring, for every tool alike, with the voxel the smallest spacing. At the tree's points whose
+nearest true axis point lies more than 2 radii from every true branch point and 1 radius from
+every end: the distance to the true axis in voxels (mean, 95th percentile), the radius error
+(r - r_true) / r_true against the true cross-section radius, signed mean and RMS, for all vessels,
+for those >= 6 voxels across and for the thinner ones. Branch points: a true one is matched by a
+tree branch point within 2 true radii (each used once); spurious: the tree's unmatched branch
+points. Angles at each matched bifurcation: each branch's direction a line fitted over 1 to 3
+radii past the branch point (CenterlineTree.bifurcations) on the tool's tree and on the exact
+axes alike; the errors |tool - truth| of the angles between daughters and of each daughter's
+angle to the parent, mean and max. "VMTK's own vectors": VMTK's bifurcation vectors (chords from
+the ends of its bifurcation region to the touching spheres' centres) against the same true angles,
+for its bifurcations within 3 true radii of a true one; on curved branches part of that error is
+VMTK's other choice of where to measure.
 
-meshloom's rows read "not yet run" until meshloom.centerline.extract lands; the integration checks
-the two calls in `_meshloom_child` against the landed signature. They must not reach main unfilled.
+The verdicts under the table are computed from the figures of this run against the issue's
+targets; a target missed reads MISSED.
 """
 from __future__ import annotations
 
 import contextlib
+import itertools
 import json
 import os
 import subprocess
@@ -65,30 +74,34 @@ from pathlib import Path
 import numpy as np
 import peers
 
-Y_SHAPE, Y_SPACING = (128, 128, 160), (0.25, 0.25, 0.25)  # 2.6 M voxels
+Y_SHAPE, Y_SPACING, Y_ANGLE = (128, 128, 160), (0.25, 0.25, 0.25), 60.0  # 2.6 M voxels
 TREE_SHAPE, TREE_SPACING = (512, 512, 200), (0.3, 0.3, 0.4)
 REPEATS = {"y": 3, "tree": 2}
-EXCLUDE = 2.0  # radii around true branch points and ends left out of the error measures
+FIT = (1.0, 3.0)  # radii past a branch point over which the branch directions are fitted
 SEED_INSET = 2.0  # radii between a VMTK seed and the end of the segmented vessel, along the true axis
 KIMIMARO = {"scale": 1.5, "pdrf_scale": 100000, "pdrf_exponent": 4, "soma_detection_threshold": 1e9,
             "soma_acceptance_threshold": 1e9, "soma_invalidation_scale": 0, "soma_invalidation_const": 0}
 KIMIMARO_OPTIONS = {"dust_threshold": 0, "fix_branching": True, "fix_borders": True, "parallel": 1}
+# meshloom's runs: child kind -> the row's label and extract's options
+MESHLOOM = {"image": ("meshloom, from the image and seed", {}),
+            "surface": ("meshloom, from the surface", {}),
+            "surface-fast": ("meshloom, from the surface, intersections=False", {"intersections": False})}
+# the issue's targets
+GOAL_SPEEDUP, GOAL_TREE_SECONDS, GOAL_TREE_PEAK = 10.0, 10.0, 2.0
+GOAL_AXIS, GOAL_RADIUS, GOAL_ANGLE = (0.1, 0.3), (0.5, 1.0), 0.5
 
 
 # --------------------------------------------------------------------------------------- inputs
 
 def _phantom(name: str):
     """(phantom, label) of case ``name``."""
-    from meshloom.examples.phantoms import KINDS, make_phantom
+    from meshloom.examples.phantoms import make_phantom
 
     if name == "tree":
         return (make_phantom("tree", shape=TREE_SHAPE, spacing=TREE_SPACING, seed=0),
                 "tree phantom 512 x 512 x 200, 0.3 x 0.3 x 0.4 mm (seed 0)")
-    if "y" in KINDS:
-        return make_phantom("y", shape=Y_SHAPE, spacing=Y_SPACING, seed=0), "Y phantom 128 x 128 x 160, 0.25 mm"
-    return (make_phantom("tree", shape=Y_SHAPE, spacing=Y_SPACING, generations=2, seed=0),
-            "Y stand-in 128 x 128 x 160, 0.25 mm: make_phantom(\"tree\", generations=2) until make_phantom(\"y\") "
-            "lands (one bifurcation, curved tapered branches)")
+    return (make_phantom("y", shape=Y_SHAPE, spacing=Y_SPACING, seed=0, angle=Y_ANGLE),
+            f"Y phantom 128 x 128 x 160, 0.25 mm, daughters {Y_ANGLE:g} degrees apart (seed 0)")
 
 
 def _inside(mask, points) -> np.ndarray:
@@ -142,51 +155,52 @@ def _prepare(name: str, work: Path) -> dict:
     work.mkdir(parents=True, exist_ok=True)
     write_surface(work / "surface.vtp", vessel.surface)
     np.save(work / "mask.npy", (np.asarray(vessel.mask.data) != 0).astype(np.uint8))
+    np.save(work / "volume.npy", np.asarray(phantom.volume.data))
+    (work / "image.json").write_text(json.dumps({"spacing": list(phantom.volume.spacing),
+                                                 "origin": np.asarray(phantom.volume.origin).tolist(),
+                                                 "direction": np.asarray(phantom.volume.direction).tolist(),
+                                                 "seed": truth.seed_point.tolist()}))
     source, targets, tips = _ends(truth, vessel.mask)
-    case = {"name": name, "label": label, "work": work, "phantom": phantom, "vessel": vessel, "source": source,
+    return {"name": name, "label": label, "work": work, "phantom": phantom, "vessel": vessel, "source": source,
             "targets": targets, "tips": tips}
-    if _meshloom_ready():
-        np.save(work / "volume.npy", np.asarray(phantom.volume.data))
-        (work / "image.json").write_text(json.dumps({"spacing": list(phantom.volume.spacing),
-                                                     "origin": np.asarray(phantom.volume.origin).tolist(),
-                                                     "seed": truth.seed_point.tolist()}))
-    return case
 
 
 # ----------------------------------------------------------------------------- the tools' runs
 
-def _meshloom_ready() -> bool:
-    import meshloom.centerline
-
-    return hasattr(meshloom.centerline, "extract")
-
-
 def _meshloom_child(kind: str, work: str) -> None:
-    """One timed meshloom extraction in this fresh process (``kind``: surface | image)."""
+    """One timed meshloom.centerline.extract in this fresh process (``kind``: a key of MESHLOOM),
+    its peak memory growth over the process once the input is loaded."""
+    from memory import PeakGrowth
+
     from meshloom import centerline
 
     work = Path(work)
-    if kind == "surface":
+    options = MESHLOOM[kind][1]
+    if kind.startswith("surface"):
         from meshloom.io import read_surface
 
         given = read_surface(work / "surface.vtp")
-        call = lambda: centerline.extract(given)  # integration: check against the landed signature
+        seeds = None
     else:
         from meshloom.image.volume import Volume
 
         meta = json.loads((work / "image.json").read_text())
-        given = Volume(np.load(work / "volume.npy"), tuple(meta["spacing"]), meta["origin"])
-        call = lambda: centerline.extract(given, seed=meta["seed"])  # integration: idem
-    meter = peers.PeakMeter()
-    start = time.perf_counter()
-    tree = call()
-    seconds = time.perf_counter() - start
-    peak = meter.growth()
+        given = Volume(np.load(work / "volume.npy"), tuple(meta["spacing"]), meta["origin"], meta["direction"])
+        seeds = meta["seed"]
+    with PeakGrowth() as peak:
+        start = time.perf_counter()
+        tree = centerline.extract(given, seeds, progress=False, **options)
+        seconds = time.perf_counter() - start
     lengths = [len(b) for b in tree.branches]
     np.savez(work / f"meshloom-{kind}-arrays.npz", points=tree.points, radius=tree.radius,
              branch_ids=np.concatenate(tree.branches), branch_offsets=np.concatenate([[0], np.cumsum(lengths)]),
              parent=tree.parent)
-    (work / f"meshloom-{kind}-result.json").write_text(json.dumps({"seconds_total": seconds, "peak_bytes": peak}))
+    front = tree.info.get("boundary_field", {}).get("seconds", {})
+    (work / f"meshloom-{kind}-result.json").write_text(json.dumps({
+        "seconds_total": seconds, "peak_bytes": peak.bytes, "peak_exact": peak.exact,
+        "stages": {**{f"front-end {k}": float(v) for k, v in front.items()},
+                   **{f"extraction {k}": float(v) for k, v in tree.info["seconds"].items()}},
+        "input_points": int(tree.info["diagnostics"].get("points", 0))}))
 
 
 def _run_meshloom(kind: str, work: Path) -> dict:
@@ -203,23 +217,25 @@ def _runs(case: dict) -> dict:
     work, volume = case["work"], case["phantom"].volume
     voxel = float(min(volume.spacing))
     kimimaro = dict(KIMIMARO, const=voxel)
-    tools = {
-        "vmtk": lambda: peers.run_vmtk(work / "surface.vtp", case["source"], case["targets"], work),
-        "kimimaro": lambda: peers.run_kimimaro(work / "mask.npy", volume.spacing, volume.origin,
-                                               {"teasar_params": kimimaro, **KIMIMARO_OPTIONS}, work),
-    }
-    if _meshloom_ready():
-        tools["meshloom-surface"] = lambda: _run_meshloom("surface", work)
-        tools["meshloom-image"] = lambda: _run_meshloom("image", work)
+    tools = {f"meshloom-{kind}": (lambda kind=kind: _run_meshloom(kind, work)) for kind in MESHLOOM}
+    tools["vmtk"] = lambda: peers.run_vmtk(work / "surface.vtp", case["source"], case["targets"], work)
+    tools["kimimaro"] = lambda: peers.run_kimimaro(work / "mask.npy", volume.spacing, volume.origin,
+                                                   {"teasar_params": kimimaro, **KIMIMARO_OPTIONS}, work)
     runs = {name: [] for name in tools}
     for _ in range(REPEATS[case["name"]]):
         for name, call in tools.items():
-            runs[name].append(call())
+            out = call()
+            out["arrays_copy"] = case["work"] / f"{name}-{len(runs[name])}.npz"
+            os.replace(out["arrays"], out["arrays_copy"])  # the next round writes the same file
+            out["arrays"] = out["arrays_copy"]
+            runs[name].append(out)
+            print(f"centerlines: {case['name']} {name} {out['seconds_total']:.2f} s", file=sys.stderr, flush=True)
     best = {}
     for name, r in runs.items():
         best[name] = min(r, key=lambda x: x["seconds_total"])
         best[name]["peak_bytes"] = min(x["peak_bytes"] for x in r)
         best[name]["repeats"] = len(r)
+        best[name]["seconds_all"] = [x["seconds_total"] for x in r]
     return best
 
 
@@ -274,274 +290,194 @@ def _tool_tree(name: str, run: dict, root_near):
     data = np.load(run["arrays"])
     if name == "vmtk":
         ids, offsets = data["line_ids"], data["line_offsets"]
-        edges = np.vstack([np.stack([ids[a:b - 1], ids[a + 1:b]], axis=1) for a, b in zip(offsets[:-1], offsets[1:])])
+        edges = np.vstack([np.stack([ids[a:b - 1], ids[a + 1:b]], axis=1) for a, b in itertools.pairwise(offsets)])
         return tree_from_edges(data["points"], data["radius"], edges, root_near)
     if name == "kimimaro":
         return tree_from_edges(data["vertices"], data["radius"], data["edges"], root_near)
     from meshloom.centerline import CenterlineTree
 
     ids, offsets = data["branch_ids"], data["branch_offsets"]
-    return CenterlineTree(data["points"], data["radius"], [ids[a:b] for a, b in zip(offsets[:-1], offsets[1:])],
+    return CenterlineTree(data["points"], data["radius"], [ids[a:b] for a, b in itertools.pairwise(offsets)],
                           data["parent"])
 
 
-def _own_vectors(name: str, run: dict) -> list:
-    """[(position, upstream vectors, downstream vectors)] per bifurcation, from a tool's own output."""
-    if name != "vmtk":
-        return []
+# ------------------------------------------------------------------------- VMTK's own vectors
+
+def _angle(u, v) -> float:
+    u, v = np.asarray(u, float), np.asarray(v, float)
+    return float(np.degrees(np.arctan2(np.linalg.norm(np.cross(u, v)), u @ v)))
+
+
+def _own_angle_errors(run: dict, truth) -> list[float]:
+    """|VMTK - truth| of the daughters' angles to each other and to the parent, VMTK's from its own
+    bifurcation vectors (upstream: the parent's, downstream: the daughters'), the truth's from
+    the exact axes fitted as compare_centerlines fits them; each VMTK bifurcation paired with the
+    true branch point within 3 true radii of its vectors' mean origin, its daughters with the true
+    ones greedily by direction."""
     data = np.load(run["arrays"])
-    out = []
+    true_bifs = truth.centerline_tree().bifurcations(*FIT)
+    errors = []
     for b in np.unique(data["bv_bifurcations"]):
         sel = data["bv_bifurcations"] == b
         vectors, orientation = data["bv_vectors"][sel], data["bv_orientation"][sel]
-        out.append((data["bv_points"][sel].mean(axis=0), vectors[orientation == 0], vectors[orientation == 1]))
-    return out
-
-
-# ---------------------------------------------------------------------------- truth measures
-
-class _Truth:
-    """The exact axis of a phantom as the measures need it: projection of points onto it, and which
-    projections lie away from branch points and ends. Small on purpose: the phantoms' exact-truth
-    helpers (distance to the true axis, true angles) replace it when they land."""
-
-    def __init__(self, truth, mask, tips):
-        self.truth = truth
-        self.voxel = float(min(mask.spacing))
-        self.a, self.b, self.ra, self.rb, self.owner = truth.segments()
-        joints = [int(truth.branches[p][1]) - 1 for p in truth.parent if p >= 0]
-        roots = [int(truth.branches[n][0]) for n in np.flatnonzero(truth.parent < 0)]
-        leaves = [int(stop) - 1 for n, (_, stop) in enumerate(truth.branches)
-                  if not truth.closed[n] and n not in set(truth.parent.tolist())]
-        special = np.unique(joints + roots + leaves).astype(int)
-        self.special, self.special_r = truth.points[special], truth.radius[special]
-        self.tips = np.array([p for p, _ in tips]), np.array([r for _, r in tips])
-        self.samples, self.sample_r, self.sample_branch = self._samples(0.5 * self.voxel)
-        self.sample_interior = self.interior(self.samples)
-        self.sample_in_mask = _inside(mask, self.samples)
-        self.held = sum(self.holds(n) for n in range(len(truth.branches)))
-
-    def holds(self, n) -> bool:
-        """Whether true branch ``n`` can be found: enough interior samples, 80 % of them in the mask."""
-        sel = self.sample_interior & (self.sample_branch == n)
-        return bool(sel.sum() >= 3 and self.sample_in_mask[sel].mean() >= 0.8)
-
-    def project(self, points):
-        """(distance, true radius, branch, foot point) of each point's nearest point on the axis."""
-        points = np.atleast_2d(points)
-        ab = self.b - self.a
-        l2 = np.einsum("ij,ij->i", ab, ab)
-        dist, radius = np.empty(len(points)), np.empty(len(points))
-        branch, foot = np.empty(len(points), np.int64), np.empty((len(points), 3))
-        for s in range(0, len(points), 512):
-            p = points[s:s + 512]
-            t = np.clip(np.einsum("pij,ij->pi", p[:, None] - self.a[None], ab) / l2, 0, 1)
-            q = self.a[None] + t[..., None] * ab[None]
-            d = np.linalg.norm(p[:, None] - q, axis=2)
-            k = np.argmin(d, axis=1)
-            rows = np.arange(len(p))
-            dist[s:s + 512], foot[s:s + 512] = d[rows, k], q[rows, k]
-            radius[s:s + 512] = self.ra[k] + t[rows, k] * (self.rb[k] - self.ra[k])
-            branch[s:s + 512] = self.owner[k]
-        return dist, radius, branch, foot
-
-    def interior(self, foot) -> np.ndarray:
-        """Whether each axis point lies more than EXCLUDE radii from every branch point and end."""
-        d = np.linalg.norm(np.atleast_2d(foot)[:, None] - self.special[None], axis=2)
-        return np.all(d > EXCLUDE * self.special_r[None], axis=1)
-
-    def _samples(self, step):
-        pts, rad, owner = [], [], []
-        for a, b, ra, rb, n in zip(self.a, self.b, self.ra, self.rb, self.owner):
-            k = max(1, int(np.ceil(np.linalg.norm(b - a) / step)))
-            t = np.arange(k)[:, None] / k
-            pts.append(a + t * (b - a))
-            rad.append(ra + t[:, 0] * (rb - ra))
-            owner.append(np.full(k, n))
-        return np.vstack(pts), np.concatenate(rad), np.concatenate(owner)
-
-    def direction(self, line, r) -> np.ndarray:
-        """Unit direction of ``line`` (from its first point on), fitted over arc length [r, 3 r]."""
-        s = np.concatenate([[0.0], np.cumsum(np.linalg.norm(np.diff(line, axis=0), axis=1))])
-        hi = min(3 * r, s[-1])
-        t = np.linspace(min(r, hi / 3), hi, 9)
-        pts = np.stack([np.interp(t, s, line[:, c]) for c in range(3)], axis=1)
-        v = np.linalg.svd(pts - pts.mean(axis=0))[2][0]
-        return v if v @ (pts[-1] - pts[0]) >= 0 else -v
-
-    def bifurcations(self):
-        """[(point, parent radius, parent direction into it, [daughter directions])] per true branch
-        point whose parent and daughters the mask holds and are all 4 parent radii long at least
-        (a stub shorter than the fitting window has no direction to compare)."""
-        t = self.truth
-        out = []
-        for p in np.unique(t.parent[t.parent >= 0]):
-            a, b = t.branches[p]
-            r = float(t.radius[b - 1])
-            children = np.flatnonzero(t.parent == p)
-            lines = [t.points[a:b][::-1]] + [t.points[t.branches[c][0]:t.branches[c][1]] for c in children]
-            if not all(self.holds(n) for n in [p, *children]) or \
-                    min(np.linalg.norm(np.diff(q, axis=0), axis=1).sum() for q in lines) < 4 * r:
-                continue
-            out.append((t.points[b - 1], r, -self.direction(lines[0], r), [self.direction(q, r) for q in lines[1:]]))
-        return out
-
-
-def _angle(u, v) -> float:
-    return float(np.degrees(np.arccos(np.clip(u @ v / (np.linalg.norm(u) * np.linalg.norm(v)), -1, 1))))
-
-
-def _angle_errors(true_parent, true_daughters, parent, daughters) -> list[float]:
-    """|tool - truth| of each daughter's angle to the parent and of the daughters' angles to each
-    other, the tool's daughters paired with the true ones greedily by direction."""
-    pairs, used = [], set()
-    cost = sorted((_angle(d, t), i, j) for i, d in enumerate(daughters) for j, t in enumerate(true_daughters))
-    for _, i, j in cost:
-        if i not in {p[0] for p in pairs} and j not in used:
-            pairs.append((i, j))
-            used.add(j)
-    errors = [abs(_angle(parent, daughters[i]) - _angle(true_parent, true_daughters[j])) for i, j in pairs]
-    for x in range(len(pairs)):
-        for y in range(x + 1, len(pairs)):
-            (i1, j1), (i2, j2) = pairs[x], pairs[y]
-            errors.append(abs(_angle(daughters[i1], daughters[i2]) - _angle(true_daughters[j1], true_daughters[j2])))
-    return errors
-
-
-def measure(tree, truth: _Truth, own_vectors=()) -> dict:
-    """Every error measure of one tool's CenterlineTree (see the module documentation)."""
-    from scipy.spatial import cKDTree
-
-    voxel = truth.voxel
-    dist, r_true, _, foot = truth.project(tree.points)
-    inner = truth.interior(foot)
-    axis = dist[inner] / voxel
-    rel = (tree.radius[inner] - r_true[inner]) / r_true[inner]
-    wide = rel[r_true[inner] >= 3 * voxel]  # vessels >= 6 voxels across
-    # branches found, among those the segmentation holds
-    near, _ = cKDTree(tree.points).query(truth.samples)
-    close = near <= np.maximum(truth.sample_r, voxel)
-    found = 0
-    for n in range(len(truth.truth.branches)):
-        sel = truth.sample_interior & (truth.sample_branch == n)
-        found += truth.holds(n) and close[sel].mean() >= 0.8
-    # spurious ends
-    tip_p, tip_r = truth.tips
-    spurious = 0
-    for n, b in enumerate(tree.branches):
-        if np.any(tree.parent == n):
+        up, down = vectors[orientation == 0], vectors[orientation == 1]
+        if not len(up) or not len(down):
             continue
-        line = tree.points[b]
-        length = np.linalg.norm(np.diff(line, axis=0), axis=1).sum()
-        start_r = truth.project(line[:1])[1][0]
-        end_d = np.linalg.norm(tip_p - line[-1], axis=1)
-        if length > start_r and np.all(end_d > np.maximum((SEED_INSET + 1) * tip_r, 2 * voxel)):
-            spurious += 1
-    # bifurcation angles: one measure for all, and the tool's own vectors
-    errors, own_errors, evaluated, matched = [], [], 0, 0
-    bps = tree.branch_points
-    for point, r, t_parent, t_daughters in truth.bifurcations():
-        evaluated += 1
-        if bps:
-            d = [np.linalg.norm(tree.points[bp.point] - point) for bp in bps]
-            k = int(np.argmin(d))
-            if d[k] <= EXCLUDE * r:
-                matched += 1
-                bp = bps[k]
-                parent_line = tree.points[tree.branches[bp.parent]][::-1]
-                parent = -truth.direction(parent_line, r)
-                daughters = [truth.direction(tree.points[tree.branches[c]], r) for c in bp.daughters]
-                errors += _angle_errors(t_parent, t_daughters, parent, daughters)
-        own = [(np.linalg.norm(position - point), up, down) for position, up, down in own_vectors
-               if len(up) and len(down)]
-        if own:
-            gap, up, down = min(own, key=lambda o: o[0])
-            if gap <= (EXCLUDE + 1) * r:  # VMTK places its vectors' origins at the bifurcation region's ends
-                own_errors += _angle_errors(t_parent, t_daughters, up[0], list(down))
-    return {"points": len(tree.points), "branches": len(tree.branches), "interior": int(inner.sum()),
-            "axis_mean": float(axis.mean()) if len(axis) else float("nan"),
-            "axis_p95": float(np.percentile(axis, 95)) if len(axis) else float("nan"),
-            "radius_mean": 100 * float(rel.mean()) if len(rel) else float("nan"),
-            "radius_rms": 100 * float(np.sqrt(np.mean(rel ** 2))) if len(rel) else float("nan"),
-            "wide_mean": 100 * float(wide.mean()) if len(wide) else float("nan"),
-            "wide_rms": 100 * float(np.sqrt(np.mean(wide ** 2))) if len(wide) else float("nan"),
-            "found": int(found), "held": truth.held, "spurious": spurious, "bifurcations": evaluated,
-            "bifurcations_found": matched, "angle_errors": errors, "own_angle_errors": own_errors}
+        where = data["bv_points"][sel].mean(axis=0)
+        gaps = [np.linalg.norm(t.position - where) for t in true_bifs]
+        k = int(np.argmin(gaps))
+        tb = true_bifs[k]
+        if gaps[k] > 3 * tb.radius or len(down) != len(tb.daughters):
+            continue
+        true_dirs = [d.direction for d in tb.daughters]
+        cost = sorted((_angle(d, t), i, j) for i, d in enumerate(down) for j, t in enumerate(true_dirs))
+        pair, used = {}, set()
+        for _, i, j in cost:
+            if j not in pair and i not in used:
+                pair[j] = i
+                used.add(i)
+        errors += [abs(_angle(up[0], down[pair[j]]) - value) for j, value in enumerate(tb.parent_angles)]
+        errors += [abs(_angle(down[pair[i]], down[pair[j]]) - value) for i, j, value in tb.daughter_angles]
+    return errors
 
 
 # -------------------------------------------------------------------------------------- table
 
-def _angles(errors) -> str:
-    return f"{np.mean(errors):.1f} / {np.max(errors):.1f}" if errors else "-"
+def _pair(a, b, signed: bool = False, digits: int = 2) -> str:
+    if a is None or b is None:
+        return "-"
+    return f"{a:+.{digits}f} / {b:.{digits}f}" if signed else f"{a:.{digits}f} / {b:.{digits}f}"
 
 
-def _row(case_label: str, tool: str, run: dict | None, m: dict | None, image_bytes: int) -> str:
-    if run is None:
-        return f"| {case_label} | {tool} |" + " not yet run |" * 10
+def _row(case_label: str, label: str, run: dict, score: dict, image_bytes: int, vmtk_seconds: float,
+         own: list | None) -> str:
     peak = run["peak_bytes"]
-    return (f"| {case_label} | {tool} | {run['seconds_total']:.2f} | {run['subprocess_seconds']:.1f} | "
-            f"{peak / 2**20:.0f} ({peak / image_bytes:.2f}x) | {m['found']} / {m['held']}, {m['spurious']} spurious | "
-            f"{m['axis_mean']:.2f} / {m['axis_p95']:.2f} | {m['radius_mean']:+.1f} / {m['radius_rms']:.1f} | "
-            f"{m['wide_mean']:+.1f} / {m['wide_rms']:.1f} | "
-            f"{m['bifurcations_found']} / {m['bifurcations']}: {_angles(m['angle_errors'])} | "
-            f"{_angles(m['own_angle_errors'])} | {m['points']:,} points, {m['branches']} branches |")
+    radius, angles, bp = score["radius_error"], score["angle_error_deg"], score["branch_points"]
+    ratio = vmtk_seconds / run["seconds_total"]
+    own_text = "-" if own is None else (f"{np.mean(own):.2f} / {np.max(own):.2f}" if own else "none paired")
+    return (f"| {case_label} | {label} | {run['seconds_total']:.2f} | {run['subprocess_seconds']:.1f} | "
+            f"{peak / 2**20:.0f} ({peak / image_bytes:.2f}x) | {ratio:.1f}x | "
+            f"{_pair(score['axis_distance_voxel']['mean'], score['axis_distance_voxel']['p95'])} | "
+            f"{_pair(radius['all']['mean_percent'], radius['all']['rms_percent'], True, 1)} | "
+            f"{_pair(radius['at_least_6_voxels_across']['mean_percent'], radius['at_least_6_voxels_across']['rms_percent'], True, 1)} | "
+            f"{_pair(radius['under_6_voxels_across']['mean_percent'], radius['under_6_voxels_across']['rms_percent'], True, 1)} | "
+            f"{bp['matched']} / {bp['true']}, {bp['spurious']} spurious | "
+            f"{_pair(angles['daughters_mean_abs'], angles['daughters_max_abs'])} | "
+            f"{_pair(angles['parent_mean_abs'], angles['parent_max_abs'])} | {own_text} | "
+            f"{score['points']:,} points ({score['points_measured']:,} scored), {run.get('branches', '?')} branches |")
+
+
+def _verdict(ok: bool) -> str:
+    return "met" if ok else "MISSED"
+
+
+def _accuracy(short: str, label: str, s: dict) -> str:
+    """The issue's accuracy targets against one tool's score, in words."""
+    axis, wide = s["axis_distance_voxel"], s["radius_error"]["at_least_6_voxels_across"]
+    angles = s["angle_error_deg"]
+    parts = []
+    if axis["mean"] is not None:
+        parts.append(f"axis distance {axis['mean']:.3f} / {axis['p95']:.3f} voxel (goal <= {GOAL_AXIS[0]} / "
+                     f"{GOAL_AXIS[1]}): {_verdict(axis['mean'] <= GOAL_AXIS[0] and axis['p95'] <= GOAL_AXIS[1])}")
+    if wide["count"]:
+        parts.append(f"radius error >= 6 voxels across {wide['mean_percent']:+.2f} % mean, {wide['rms_percent']:.2f} % "
+                     f"RMS (goal |mean| <= {GOAL_RADIUS[0]}, RMS <= {GOAL_RADIUS[1]}): "
+                     f"{_verdict(abs(wide['mean_percent']) <= GOAL_RADIUS[0] and wide['rms_percent'] <= GOAL_RADIUS[1])}")
+    bp = s["branch_points"]
+    parts.append(f"branch points {bp['matched']} of {bp['true']} found, {bp['spurious']} spurious (goal: all, none): "
+                 f"{_verdict(bp['matched'] == bp['true'] and bp['spurious'] == 0)}")
+    worst = max([a for a in (angles["daughters_max_abs"], angles["parent_max_abs"]) if a is not None], default=None)
+    if worst is not None:
+        parts.append(f"largest angle error {worst:.2f} degrees (goal <= {GOAL_ANGLE}): {_verdict(worst <= GOAL_ANGLE)}")
+    return f"{short}, {label}: " + "; ".join(parts) + "."
+
+
+HEADER = [("| case | tool | seconds | process s | peak MiB (/ image) | VMTK s / tool s | "
+          "axis distance mean / p95 (voxel; goal <= 0.1 / 0.3) | radius error mean / RMS %, all | "
+          ">= 6 voxels across: radius error mean / RMS % (goal 0.5 / 1) | < 6 voxels across: mean / RMS % | "
+          "branch points found / true | angle error between daughters mean / max (deg; goal 0.5) | "
+          "daughter-to-parent angle error mean / max (deg) | VMTK's own vectors: angle error mean / max (deg) | "
+          "output |"), "|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---|---:|---:|---:|---|"]
 
 
 def run() -> list[str]:
-    lines = ["| case | tool | seconds | process s | peak MiB (/ image) | branches found, spurious ends | "
-             "axis distance mean / p95 (voxel; goal <= 0.1 / 0.3) | radius error mean / RMS % | "
-             ">= 6 voxels across: radius error mean / RMS % (goal 0.5 / 1) | "
-             "bifurcations found: angle error mean / max (deg; goal 0.5) | own angles: error mean / max (deg) | "
-             "output |", "|---|---|---:|---:|---:|---|---:|---:|---:|---|---:|---|"]
-    notes, best = [], {}
+    from meshloom.examples.centerline_truth import compare_centerlines
+
+    lines, notes, verdicts, best = list(HEADER), [], [], {}
     started = time.perf_counter()
     keep = os.environ.get("MESHLOOM_CENTERLINES_WORK")  # a folder to keep the inputs and outputs in
     with (contextlib.nullcontext(keep) if keep else tempfile.TemporaryDirectory(prefix="meshloom-centerlines-")) as tmp:
         for name in ("y", "tree"):
             case = _prepare(name, Path(tmp) / name)
             truth, volume, vessel = case["phantom"].truth, case["phantom"].volume, case["vessel"]
-            measures = _Truth(truth, vessel.mask, case["tips"])
+            voxel = float(min(volume.spacing))
             runs = best[name] = _runs(case)
             image_bytes = int(np.asarray(volume.data).nbytes)
             short = "Y" if name == "y" else "tree 512 x 512 x 200"
-            depth = truth.signed_distance(vessel.surface.points) / measures.voxel
-            notes.append(f"{short}: {case['label']}; {len(truth.branches)} true branches, {measures.held} of them "
-                         f"in the mask ({int(np.count_nonzero(vessel.mask.data)):,} voxels, "
-                         f"{len(vessel.loops.cuts) if vessel.loops else 0} loops cut); surface "
+            vmtk_seconds = runs["vmtk"]["seconds_total"]
+            labels = {f"meshloom-{k}": label for k, (label, _) in MESHLOOM.items()}
+            labels["vmtk"] = (f"VMTK {runs['vmtk']['versions']['vmtk']} vmtkcenterlines "
+                              "(surface; pointlist seeds from the truth)")
+            labels["kimimaro"] = f"kimimaro {runs['kimimaro']['versions']['kimimaro']} TEASAR (mask)"
+            scores = {}
+            for tool, label in labels.items():
+                tree = _tool_tree(tool, runs[tool], truth.seed_point)
+                runs[tool]["branches"] = len(tree.branches)
+                score = scores[tool] = compare_centerlines(truth, tree, voxel, fit_from=FIT[0], fit_to=FIT[1])
+                own = _own_angle_errors(runs[tool], truth) if tool == "vmtk" else None
+                lines.append(_row(short, label, runs[tool], score, image_bytes, vmtk_seconds, own))
+            for tool in ("meshloom-image", "meshloom-surface", "vmtk"):
+                verdicts.append(_accuracy(short, labels[tool], scores[tool]))
+            positions = np.array([b.position for b in truth.centerline_tree().bifurcations(*FIT)]).reshape(-1, 3)
+            in_mask = int(_inside(vessel.mask, positions).sum()) if len(positions) else 0
+            depth = truth.signed_distance(vessel.surface.points) / voxel
+            notes.append(f"{short}: {case['label']}; {len(truth.branches)} true branches, {len(positions)} true branch "
+                         f"points ({in_mask} inside the segmentation VMTK and kimimaro get: "
+                         f"{int(np.count_nonzero(vessel.mask.data)):,} voxels, "
+                         f"{len(vessel.loops.cuts) if vessel.loops else 0} loops cut); true radii "
+                         f"{truth.radius.min() / voxel:.1f} to {truth.radius.max() / voxel:.1f} voxels; surface "
                          f"{len(vessel.surface.triangles):,} triangles, signed distance of its vertices to the exact "
                          f"surface mean {depth.mean():+.2f}, RMS {np.sqrt(np.mean(depth ** 2)):.2f} voxel (negative: "
                          f"inside; every surface-based radius inherits it).")
-            for tool, label in (("meshloom-surface", "meshloom, from the surface"),
-                                ("meshloom-image", "meshloom, from the image")):
-                r = runs.get(tool)
-                lines.append(_row(short, label, r, r and measure(_tool_tree(tool, r, truth.seed_point), measures),
-                                  image_bytes))
-            for tool in ("vmtk", "kimimaro"):
-                r = runs[tool]
-                version = r["versions"][tool]
-                label = (f"VMTK {version} vmtkcenterlines (surface; pointlist seeds from the truth)" if tool == "vmtk"
-                         else f"kimimaro {version} TEASAR (mask)")
-                m = measure(_tool_tree(tool, r, truth.seed_point), measures, _own_vectors(tool, r))
-                lines.append(_row(short, label, r, m, image_bytes))
+            for kind in MESHLOOM:
+                r = runs[f"meshloom-{kind}"]
+                stages = ", ".join(f"{k} {v:.2f}" for k, v in r["stages"].items() if not k.endswith("total"))
+                notes.append(f"{short}, {MESHLOOM[kind][0]}: {r['input_points']:,} wall points; stages (s): {stages}; "
+                             f"every round (s): {', '.join(f'{s:.2f}' for s in r['seconds_all'])}.")
             v = runs["vmtk"]
             s = v["seconds"]
             notes.append(f"{short}, VMTK: {v['centerline_paths'] - v['failed_paths']} of {v['centerline_paths']} "
                          f"source-to-target paths traced ({v['failed_paths']} stopped at once: \"Degenerate descent "
                          f"detected. Target not reached\"); centerlines {s['centerlines']:.2f} s + branch extraction "
                          f"and merge {s['branches']:.2f} s + bifurcation vectors {s['bifurcation_vectors']:.2f} s, "
-                         f"imports {v['import_seconds']:.1f} s; best of {v['repeats']} runs. kimimaro: best of "
-                         f"{runs['kimimaro']['repeats']}, imports {runs['kimimaro']['import_seconds']:.1f} s.")
-    if "meshloom-surface" in best["y"]:
-        y, t = best["y"], best["tree"]["meshloom-image"]
-        speed = f"{y['vmtk']['seconds_total'] / y['meshloom-surface']['seconds_total']:.1f}x"
-        big = f"{t['seconds_total']:.2f} s, peak {t['peak_bytes'] / int(np.prod(TREE_SHAPE) * 4):.2f}x"
-    else:
-        speed = big = "not yet run"
+                         f"imports {v['import_seconds']:.1f} s; every round (s): "
+                         f"{', '.join(f'{x:.2f}' for x in v['seconds_all'])}. kimimaro: every round (s): "
+                         f"{', '.join(f'{x:.2f}' for x in runs['kimimaro']['seconds_all'])}, imports "
+                         f"{runs['kimimaro']['import_seconds']:.1f} s.")
+    y, t = best["y"], best["tree"]["meshloom-image"]
+    speed = y["vmtk"]["seconds_total"] / y["meshloom-surface"]["seconds_total"]
+    fast = y["vmtk"]["seconds_total"] / y["meshloom-surface-fast"]["seconds_total"]
+    tree_peak = t["peak_bytes"] / int(np.prod(TREE_SHAPE) * 4)
     venvs = "; ".join(f"{p} venv: Python {i['python']}, {i['size_bytes'] / 2**20:.0f} MiB, made in "
                       f"{i['install_seconds']:.0f} s" for p, i in ((p, peers.info(p)) for p in peers.PEERS))
-    return lines + ["", f"Speed-up VMTK / meshloom from the surface on the Y (goal >= 10x): {speed}. "
-                    f"meshloom on the 512 x 512 x 200 tree from the image (goal <= 10 s, peak <= 2x the image): {big}.",
-                    ""] + [f"- {n}" for n in notes] + \
+    summary = [
+        (f"**Speed, Y (goal >= {GOAL_SPEEDUP:g}x VMTK on the same surface):** VMTK "
+        f"{y['vmtk']['seconds_total']:.2f} s / meshloom from the surface {y['meshloom-surface']['seconds_total']:.2f} s "
+        f"= {speed:.2f}x: {_verdict(speed >= GOAL_SPEEDUP)}; with the self-intersection test skipped "
+        f"(intersections=False, {y['meshloom-surface-fast']['seconds_total']:.2f} s) {fast:.2f}x: "
+        f"{_verdict(fast >= GOAL_SPEEDUP)}; meshloom from the image and seed "
+        f"({y['meshloom-image']['seconds_total']:.2f} s, its own segmentation included; not VMTK's input, so not "
+        f"the target's measure) {y['vmtk']['seconds_total'] / y['meshloom-image']['seconds_total']:.1f}x. The issue "
+        f"quotes VMTK at 36 s on a 2.6 M-voxel Y; here it took {y['vmtk']['seconds_total']:.1f} s, and the ratios "
+        f"are against that. Where meshloom's time goes: the stages in the notes (the surface front-end's checks "
+        f"{y['meshloom-surface']['stages']['front-end checks']:.2f} s of {y['meshloom-surface']['seconds_total']:.2f} s)."),
+        (f"**512 x 512 x 200 tree from the image (goal <= {GOAL_TREE_SECONDS:g} s, peak <= {GOAL_TREE_PEAK:g}x the "
+        f"image's {int(np.prod(TREE_SHAPE) * 4) / 2**20:.0f} MiB):** {t['seconds_total']:.2f} s: "
+        f"{_verdict(t['seconds_total'] <= GOAL_TREE_SECONDS)}; peak {t['peak_bytes'] / 2**20:.0f} MiB = "
+        f"{tree_peak:.2f}x: {_verdict(tree_peak <= GOAL_TREE_PEAK)}."),
+        "**Accuracy against the issue's targets** (the issue sets them for meshloom; VMTK's for comparison):"]
+    return lines + [""] + [f"{x}\n" for x in summary[:-1]] + [summary[-1], ""] + [f"- {v}" for v in verdicts] + \
+        ["", "Notes:", ""] + [f"- {n}" for n in notes] + \
         [f"- {venvs}; this section took {time.perf_counter() - started:.0f} s."]
 
 
