@@ -7,14 +7,17 @@ cpp/include/meshloom/centerline/:
   (its sub-voxel boundary points of the vessel grown from a seed) or a surface (its vertices);
 - extract (7.3.2): the tree from those points by the vector field on their Delaunay
   tetrahedrization; ``extract(volume_or_surface, ...)`` runs both steps;
+- sacs: saccular aneurysms, which the centerlines pass (a branch drawn into a sac removed) and
+  the report marks;
 - reconstruct (7.3.3): the segment table, the angles at branch points, the tree as one closed
   surface of truncated cones.
 """
 from .boundary_field import BoundaryField, boundary_field, image_boundary_field, surface_boundary_field
 from .extract import extract, extract_from_field, extract_from_points
 from .reconstruct import Bifurcation, BranchDirection, SegmentTable, bifurcations, reconstruct, segments
+from .sacs import find_sacs
 from .tree import BranchPoint, CenterlineTree
 
 __all__ = ["BranchPoint", "CenterlineTree", "BoundaryField", "boundary_field", "image_boundary_field",
            "surface_boundary_field", "extract", "extract_from_field", "extract_from_points", "Bifurcation",
-           "BranchDirection", "SegmentTable", "bifurcations", "reconstruct", "segments"]
+           "BranchDirection", "SegmentTable", "bifurcations", "reconstruct", "segments", "find_sacs"]

@@ -41,6 +41,7 @@ from ..progress import ProgressArg, progress_callback
 from ..image.boundary_points import cylinder_radius_from_peak
 from ..surface.triangle_surface import TriangleSurface
 from .boundary_field import BoundaryField, boundary_field, image_boundary_field, surface_boundary_field
+from .sacs import find_sacs
 from .tree import CenterlineTree
 
 __all__ = ["extract", "extract_from_field", "extract_from_points", "face_singularity", "FaceSingularity", "OPTIONS"]
@@ -186,7 +187,9 @@ def extract_from_field(field: BoundaryField, *, progress: ProgressArg = None, **
     """The centerline tree of a boundary field (meshloom.centerline.boundary_field): extract_from_points
     on its points and inward vectors from its root; an image's radii corrected for the blur
     (_vessel_radii, ``tree.info["radius_model"]``); then each open end's centre joined to the tree
-    end that reaches toward it (``tree.info["ends"]`` says which were joined, and why not).
+    end that reaches toward it (``tree.info["ends"]`` says which were joined, and why not); last,
+    the saccular aneurysms: a branch drawn into a sac removed, each sac reported
+    (meshloom.centerline.sacs, ``tree.info["sacs"]``).
     ``tree.info["boundary_field"]`` is the field's report."""
     if not isinstance(field, BoundaryField):
         raise InputError(f"field must be a meshloom.centerline.BoundaryField, got {type(field).__name__}")
@@ -195,7 +198,9 @@ def extract_from_field(field: BoundaryField, *, progress: ProgressArg = None, **
     if field.source == "image" and blur:
         tree = _vessel_radii(tree, blur)
     tree, records = _join_ends(tree, field.ends)
-    tree.info.update(ends=records, boundary_field=field.report())
+    centres = [r["centre_mm"] for r in records if r["joined"]]
+    tree, sacs = find_sacs(tree, field.points, centres, blur if field.source == "image" else None)
+    tree.info.update(ends=records, boundary_field=field.report(), sacs=sacs)
     return tree
 
 

@@ -184,6 +184,7 @@ def run_centerlines(source, files: CenterlineFiles, *, seeds=None, seeds_in: str
                       "median": float(np.median(tree.radius))},
         "branch_table": _branches(tree, table),
         "bifurcations": [_bifurcation(b) for b in bifurcations],
+        "sacs": tree.info.get("sacs", {}).get("sacs", []),
         "boundary_field": boundary.report(), "extraction": tree.info, "seconds": {**seconds, "total": time.perf_counter() - started},
         "files": {k: str(v) for k, v in vars(files).items() if v is not None},
     }
@@ -198,6 +199,12 @@ def run_centerlines(source, files: CenterlineFiles, *, seeds=None, seeds_in: str
     for b in bifurcations:
         angles = ", ".join(f"{a:.1f}" for _, _, a in b.daughter_angles)
         say(f"  branch point {b.point} at ({', '.join(f'{x:.2f}' for x in b.position)}) mm: daughters {angles} deg apart")
+    for sac in report["sacs"]:
+        where = ("" if sac["distance_to_branch_point_mm"] is None else
+                 f", {sac['distance_to_branch_point_mm']:.1f} mm from branch point at "
+                 f"({', '.join(f'{x:.2f}' for x in sac['branch_point_mm'])})")
+        say(f"  saccular aneurysm: radius {sac['radius_mm']:.2f} mm at ({', '.join(f'{x:.2f}' for x in sac['centre_mm'])}) "
+            f"mm on branch {sac['branch']}{where}; the centerlines pass it")
     if truth is not None:
         t = report["truth"]
         say(f"  against the exact axes: {t['axis_distance_voxel']['mean']:.3f} voxel mean distance, radius "

@@ -38,7 +38,7 @@ def test_an_image_run_writes_every_file_and_scores_against_the_truth(y_phantom, 
     assert [list(b) for b in back.branches] == [list(b) for b in tree.branches]
     # the report: branches, the bifurcation with its angles, timings, the truth's scores
     report = json.loads(files.report.read_text())
-    assert report == run.report and report["input"] == "image"
+    assert report == run.report and report["input"] == "image" and report["sacs"] == []
     assert report["branches"] == 3 and len(report["branch_table"]) == 3
     (bif,) = report["bifurcations"]
     assert len(bif["daughters"]) == 2 and len(bif["parent_angles_deg"]) == 2
