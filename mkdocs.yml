@@ -39,6 +39,7 @@ nav:
       - guide/airfoil-grids.md
       - guide/cascade-passages.md
       - guide/image-to-surface.md
+      - guide/centerlines.md
       - guide/command-line.md
       - guide/cpp-library.md
       - guide/moved-names.md
