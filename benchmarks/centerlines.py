@@ -48,7 +48,7 @@ every end: the distance to the true axis in voxels (mean, 95th percentile), the 
 (r - r_true) / r_true against the true cross-section radius, signed mean and RMS, for all vessels,
 for those >= 6 voxels across and for the thinner ones. Branch points: a true one is matched by a
 tree branch point within 2 true radii (each used once); spurious: the tree's unmatched branch
-points. Angles at each matched bifurcation: each branch's direction a line fitted over 1 to 3
+points. Angles at each matched bifurcation: each branch's direction a line fitted over 2 to 5
 radii past the branch point (CenterlineTree.bifurcations) on the tool's tree and on the exact
 axes alike; the errors |tool - truth| of the angles between daughters and of each daughter's
 angle to the parent, mean and max. "VMTK's own vectors": VMTK's bifurcation vectors (chords from
@@ -74,10 +74,12 @@ from pathlib import Path
 import numpy as np
 import peers
 
+from meshloom.centerline.reconstruct import FIT_FROM, FIT_TO
+
 Y_SHAPE, Y_SPACING, Y_ANGLE = (128, 128, 160), (0.25, 0.25, 0.25), 60.0  # 2.6 M voxels
 TREE_SHAPE, TREE_SPACING = (512, 512, 200), (0.3, 0.3, 0.4)
 REPEATS = {"y": 3, "tree": 2}
-FIT = (1.0, 3.0)  # radii past a branch point over which the branch directions are fitted
+FIT = (FIT_FROM, FIT_TO)  # radii past a branch point over which the branch directions are fitted (the defaults)
 SEED_INSET = 2.0  # radii between a VMTK seed and the end of the segmented vessel, along the true axis
 KIMIMARO = {"scale": 1.5, "pdrf_scale": 100000, "pdrf_exponent": 4, "soma_detection_threshold": 1e9,
             "soma_acceptance_threshold": 1e9, "soma_invalidation_scale": 0, "soma_invalidation_const": 0}

@@ -30,6 +30,7 @@ pybind11_add_module(_core MODULE
   centerline/extract.cpp
   centerline/reconstruct.cpp
   surface/delaunay_2d.cpp
+  surface/self_intersections.cpp
   volume/tetrahedralize_box.cpp
   io/cgns.cpp
 )

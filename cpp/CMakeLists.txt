@@ -64,6 +64,7 @@ add_library(meshloom SHARED
   src/centerline/tube_primitives.cpp
   src/centerline/blockwise_contour.cpp
   src/surface/delaunay_2d.cpp
+  src/surface/self_intersections.cpp
   src/volume/tetrahedralize_box.cpp
   src/io/cgns.cpp
 )

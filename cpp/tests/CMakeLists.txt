@@ -37,6 +37,7 @@ add_executable(meshloom_tests
   centerline/test_extract.cpp
   centerline/test_reconstruct.cpp
   surface/test_delaunay_2d.cpp
+  surface/test_self_intersections.cpp
   volume/test_tetrahedralize_box.cpp
   io/test_cgns.cpp
 )

@@ -7,15 +7,8 @@
   longest edge (zero area: no normal);
 - non-manifold edge: an edge of three or more triangles; non-manifold vertex: a vertex whose
   triangles form two or more fans joined only at it (two cones touching at their tips);
-- self-intersection: two triangles that cross without sharing the edge or vertex where they meet.
-  Candidate pairs come from a uniform grid of cells the size of a typical triangle (CELL x the
-  median triangle's largest extent; each triangle listed in every cell its bounding box touches, a
-  pair kept in the one cell that holds the lower corner of the overlap of their boxes), then, in
-  numpy over all pairs at once, the pairs one of whose triangles lies strictly on one side of the
-  other's plane are dropped (most neighbours), and the exact test runs on the rest: an edge of one
-  triangle crossing the other strictly inside (signs of orientation determinants), plus the
-  coplanar overlaps and the folds of two triangles sharing an edge.
-  Touching is not crossing: contacts within rounding (1e-10 of the pair's size) are not reported.
+- self-intersection: two triangles that meet elsewhere than in the edge or vertex they share
+  (meshloom.surface.self_intersections: CGAL's box intersection and exact predicates, in C++).
 - units: a vessel surface is read as millimetres; its bounding box must span MIN_EXTENT_MM to
   MAX_EXTENT_MM. A surface 0.003 across is a 3 mm vessel written in metres, one of 30 000 a 30 mm
   vessel in micrometres; the message names the likely unit and the scale that fixes it.
@@ -25,17 +18,16 @@ from __future__ import annotations
 import numpy as np
 
 from .._core import InputError
+from .self_intersections import self_intersections
 from .triangle_surface import TriangleSurface, require_surface
 
 __all__ = ["degenerate_triangles", "non_manifold_edges", "non_manifold_vertices", "self_intersections",
-           "check_units", "check_surface", "DEGENERATE_HEIGHT", "MIN_EXTENT_MM", "MAX_EXTENT_MM", "UNITS", "CELL"]
+           "check_units", "check_surface", "DEGENERATE_HEIGHT", "MIN_EXTENT_MM", "MAX_EXTENT_MM", "UNITS"]
 
 DEGENERATE_HEIGHT = 1e-10
 MIN_EXTENT_MM = 1.0     # smaller than any vessel a scanner shows whole
 MAX_EXTENT_MM = 2000.0  # larger than a body
 UNITS = {"mm": 1.0, "cm": 10.0, "m": 1000.0, "um": 1e-3}  # mm per unit
-CELL = 1.0  # grid cell side, times the median triangle's largest extent
-_TOUCH = 1e-10  # relative size of a determinant that counts as zero (touching, not crossing)
 
 
 def _at(point) -> str:
@@ -98,146 +90,6 @@ def non_manifold_vertices(surface: TriangleSurface) -> np.ndarray:
     fan = np.unique(vertex * (3 * m) + label)  # one entry per (vertex, fan)
     fans = np.bincount(fan // (3 * m), minlength=len(surface.points))
     return np.flatnonzero(fans > 1).astype(np.int64)
-
-
-# ------------------------------------------------------------------------------ self-intersections
-
-def _orient(a, b, c, d):
-    """det[b - a, c - a, d - a] (vectorized): > 0 when d lies on the side of (a, b, c)'s normal."""
-    return np.einsum("ij,ij->i", np.cross(b - a, c - a), d - a)
-
-
-def _edge_crosses(p, q, a, b, c, tol):
-    """bool: segment p-q crosses triangle a-b-c strictly inside both (all arrays (n, 3))."""
-    sp, sq = _orient(a, b, c, p), _orient(a, b, c, q)
-    cross = ((sp > tol) & (sq < -tol)) | ((sp < -tol) & (sq > tol))
-    o1, o2, o3 = _orient(p, q, a, b), _orient(p, q, b, c), _orient(p, q, c, a)
-    inside = ((o1 > tol) & (o2 > tol) & (o3 > tol)) | ((o1 < -tol) & (o2 < -tol) & (o3 < -tol))
-    return cross & inside
-
-
-def _coplanar_overlap(A, B, shared, tol2):
-    """bool: coplanar triangles A, B (n, 3, 3) overlap in more than an edge or vertex: two edges
-    cross strictly, or a vertex of one not shared with the other lies strictly inside it."""
-    normal = np.cross(A[:, 1] - A[:, 0], A[:, 2] - A[:, 0])
-    drop = np.argmax(np.abs(normal), axis=1)  # project on the plane of the two other axes
-    keep = np.array([[1, 2], [0, 2], [0, 1]])[drop]
-    a2 = np.take_along_axis(A, keep[:, None, :], axis=2)
-    b2 = np.take_along_axis(B, keep[:, None, :], axis=2)
-
-    def side(o, u, v):
-        return (u[:, 0] - o[:, 0]) * (v[:, 1] - o[:, 1]) - (u[:, 1] - o[:, 1]) * (v[:, 0] - o[:, 0])
-
-    hit = np.zeros(len(A), bool)
-    for i in range(3):
-        for j in range(3):
-            p, q = a2[:, i], a2[:, (i + 1) % 3]
-            r, s = b2[:, j], b2[:, (j + 1) % 3]
-            d1, d2, d3, d4 = side(p, q, r), side(p, q, s), side(r, s, p), side(r, s, q)
-            hit |= (d1 * d2 < -tol2) & (d3 * d4 < -tol2)
-    for X, Y, own in ((a2, b2, shared[:, :, 0]), (b2, a2, shared[:, :, 1])):
-        area = side(Y[:, 0], Y[:, 1], Y[:, 2])
-        for k in range(3):
-            inside = np.ones(len(X), bool)
-            for e in range(3):
-                inside &= side(Y[:, e], Y[:, (e + 1) % 3], X[:, k]) * np.sign(area) > np.sqrt(tol2)
-            hit |= inside & ~own[:, k]
-    return hit
-
-
-def _candidate_pairs(lo: np.ndarray, hi: np.ndarray) -> np.ndarray:
-    """int64 (k, 2) pairs i < j of boxes (lo, hi) (m, 3) that overlap, found through a grid: every
-    box is listed in each cell it touches, the boxes sharing a cell are paired, and a pair is kept
-    in the one cell that holds the lower corner of the two boxes' overlap (so once, unsorted)."""
-    m = len(lo)
-    size = np.max(hi - lo, axis=1)
-    cell = max(CELL * float(np.median(size)), 1e-300)
-    origin = lo.min(axis=0)
-    while True:  # coarsen until no more than 16 cells per box on average (long slivers)
-        first = np.floor((lo - origin) / cell).astype(np.int64)
-        last = np.floor((hi - origin) / cell).astype(np.int64)
-        span = last - first + 1
-        count = np.prod(span, axis=1)
-        if count.sum() <= 16 * m + 64:
-            break
-        cell *= 2.0
-    dims = last.max(axis=0) + 1
-    owner = np.repeat(np.arange(m), count)
-    local = np.arange(count.sum()) - np.repeat(np.cumsum(count) - count, count)
-    sx, sy = span[owner, 0], span[owner, 1]
-    key = (first[owner, 0] + local % sx) + dims[0] * ((first[owner, 1] + (local // sx) % sy)
-                                                     + dims[1] * (first[owner, 2] + local // (sx * sy)))
-    order = np.argsort(key, kind="stable")
-    key, owner = key[order], owner[order]
-    starts = np.flatnonzero(np.concatenate([[True], key[1:] != key[:-1]]))
-    group = np.diff(np.append(starts, len(key)))
-    later = np.repeat(starts + group, group) - np.arange(len(key)) - 1  # partners after each entry in its cell
-    a = np.repeat(np.arange(len(key)), later)
-    b = a + 1 + np.arange(len(a)) - np.repeat(np.cumsum(later) - later, later)
-    u, v = owner[a], owner[b]
-    low = np.maximum(lo[u], lo[v])
-    corner = np.floor((low - origin) / cell).astype(np.int64)
-    keep = np.all(low <= np.minimum(hi[u], hi[v]), axis=1) & \
-        (corner[:, 0] + dims[0] * (corner[:, 1] + dims[1] * corner[:, 2]) == key[a])
-    u, v = u[keep], v[keep]
-    return np.stack([np.minimum(u, v), np.maximum(u, v)], axis=1)
-
-
-def self_intersections(surface: TriangleSurface) -> np.ndarray:
-    """int64 (k, 2): the pairs of triangles (i < j) that cross each other (see the module
-    documentation); empty for a surface without self-intersections. 1.8 s for a Marching Tetrahedra
-    surface of 145k triangles (1.0M pairs of overlapping boxes) on the development machine."""
-    t = surface.triangles
-    if len(t) < 2:
-        return np.zeros((0, 2), np.int64)
-    a, b, c = _corners(surface)
-    tri = np.stack([a, b, c], axis=1)
-    lo, hi = tri.min(axis=1), tri.max(axis=1)
-    pairs = _candidate_pairs(lo, hi)
-    if len(pairs) == 0:
-        return pairs
-    i, j = pairs[:, 0], pairs[:, 1]
-    ti, tj = t[i], t[j]
-    shared = ti[:, :, None] == tj[:, None, :]  # (k, 3, 3): corner r of i is corner s of j
-    own_i = shared.any(axis=2)  # corner r of i is a vertex of j
-    own_j = shared.any(axis=1)
-    nshared = own_i.sum(axis=1)
-    extent = np.max(hi - lo, axis=1)
-    tol = _TOUCH * np.maximum(extent[i], extent[j]) ** 3
-    # which side of the other's plane each vertex lies on: a pair whose unshared vertices of one
-    # lie strictly on one side of the other's plane cannot cross (most pairs, the neighbours, go here)
-    normal = np.cross(b - a, c - a)
-    offset = np.einsum("ij,ij->i", normal, a)
-    p = surface.points
-    side_b = np.einsum("kd,kmd->km", normal[i], p[tj]) - offset[i][:, None]
-    side_a = np.einsum("kd,kmd->km", normal[j], p[ti]) - offset[j][:, None]
-
-    def separated(side, own):
-        return np.all((side > tol[:, None]) | own, axis=1) | np.all((side < -tol[:, None]) | own, axis=1)
-
-    hit = nshared >= 3  # the same triangle twice
-    look = np.flatnonzero(~(separated(side_b, own_j) | separated(side_a, own_i)) & (nshared < 3))
-    if len(look):
-        # the exact tests on the pairs left, in coordinates centred on each pair (less rounding)
-        A, B = tri[i[look]], tri[j[look]]
-        centre = A.mean(axis=1, keepdims=True)
-        A, B = A - centre, B - centre
-        tol_l, own_il, own_jl = tol[look], own_i[look], own_j[look]
-        found = np.zeros(len(look), bool)
-        for r in range(3):  # edges (r, r+1) of one triangle against the other, where they share no vertex
-            s = (r + 1) % 3
-            for X, Y, own in ((A, B, own_il), (B, A, own_jl)):
-                idx = np.flatnonzero(~(own[:, r] | own[:, s]))
-                if len(idx):
-                    found[idx] |= _edge_crosses(X[idx, r], X[idx, s], Y[idx, 0], Y[idx, 1], Y[idx, 2], tol_l[idx])
-        # coplanar pairs (every vertex of one in the other's plane) and folds over a shared edge
-        flat = np.stack([_orient(A[:, 0], A[:, 1], A[:, 2], B[:, k]) for k in range(3)], axis=1)
-        idx = np.flatnonzero(np.all(np.abs(flat) <= tol_l[:, None], axis=1))
-        if len(idx):
-            scale2 = (tol_l[idx] / _TOUCH) ** (2 / 3)
-            found[idx] |= _coplanar_overlap(A[idx], B[idx], shared[look[idx]], (_TOUCH * scale2) ** 2)
-        hit[look] |= found
-    return pairs[hit]
 
 
 # ----------------------------------------------------------------------------------------- units
