@@ -22,8 +22,8 @@ __all__ = ["self_intersections"]
 
 def self_intersections(surface: TriangleSurface) -> np.ndarray:
     """int64 (k, 2): the pairs of triangles (i < j) that intersect (see the module documentation),
-    sorted; empty for a surface without self-intersections. 0.2 s for a Marching Tetrahedra
-    surface of 145k triangles on the development machine."""
+    sorted; empty for a surface without self-intersections. 0.14 s for a Marching Tetrahedra
+    surface of 58k triangles, 0.29 s for 98k, on the development machine."""
     require_surface(surface)
     if len(surface.triangles) < 2:
         return np.zeros((0, 2), np.int64)
