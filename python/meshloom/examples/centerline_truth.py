@@ -30,9 +30,11 @@ from .._arrays import non_negative_number, positive_number, real_array
 from .._core import InputError
 from ..centerline.reconstruct import FIT_FROM, FIT_TO
 from ..centerline.tree import CenterlineTree
+from ..surface.clip import clip_by_plane
+from ..surface.triangle_surface import TriangleSurface
 
 __all__ = ["AxisDistance", "TrueBranchPoint", "axis_distance", "branch_points", "centerline_tree", "compare_centerlines",
-           "end_points", "nearest_round_cone", "round_cone_distance", "tree_index"]
+           "cut_open", "end_points", "nearest_round_cone", "round_cone_distance", "tree_index"]
 
 
 # ------------------------------------------------------------------------------- round cones
@@ -137,6 +139,28 @@ def end_points(truth) -> tuple[np.ndarray, np.ndarray]:
     ends = np.concatenate([truth.branches[(truth.parent < 0) & open_, 0],
                            truth.branches[~has_daughter & open_, 1] - 1])
     return truth.points[ends], truth.radius[ends]
+
+
+def cut_open(surface: TriangleSurface, truth, depth: int = 3) -> tuple[TriangleSurface, list[tuple]]:
+    """A phantom's closed vessel ``surface`` cut open across its true axis at the root's start and
+    at each leaf's end, ``depth`` axis points in from the rounded tip (clip_by_plane, within 3
+    radii of the axis), as a vessel surface is exported with its inlets and outlets open. Returns
+    the surface and the cuts: (point on the axis, unit normal out of the vessel, true radius,
+    branch), the root's first."""
+    has_daughter = np.zeros(len(truth.branches), dtype=bool)
+    has_daughter[truth.parent[truth.parent >= 0]] = True
+    cuts = []
+    for n, (start, stop) in enumerate(truth.branches):
+        if truth.closed[n] or (truth.parent[n] >= 0 and has_daughter[n]):
+            continue
+        ends = ([(start + depth, start + depth - 1)] if truth.parent[n] < 0 else []) + \
+            ([(stop - 1 - depth, stop - depth)] if not has_daughter[n] else [])
+        for k, toward in ends:
+            normal = truth.points[toward] - truth.points[k]
+            cuts.append((truth.points[k], normal / np.linalg.norm(normal), float(truth.radius[k]), n))
+    for point, normal, radius, _ in cuts:
+        surface = clip_by_plane(surface, point, normal, within=3 * radius)
+    return surface, cuts
 
 
 def _junctions(truth) -> tuple[np.ndarray, np.ndarray]:

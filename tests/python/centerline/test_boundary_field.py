@@ -9,6 +9,7 @@ import pytest
 
 import meshloom
 from meshloom.centerline.boundary_field import boundary_field, image_boundary_field, surface_boundary_field
+from meshloom.examples.centerline_truth import cut_open
 from meshloom.examples.phantoms import make_phantom
 from meshloom.image import Volume, boundary_points, connected_threshold, cylinder_radius_from_peak
 from meshloom.pipeline.vessel_surface import extract_vessel_surface
@@ -277,17 +278,7 @@ def test_resampled_surface_points_are_on_the_wall_and_keep_the_rims(tube_surface
 def test_a_tree_surface_opened_at_its_root_and_leaves():
     phantom = make_phantom("tree", shape=(128, 128, 96), spacing=SPACING, generations=2)
     truth = phantom.truth
-    surface = extract_vessel_surface(phantom.volume, truth.points[6], lower=0.5).surface
-    cuts = []
-    for n, (start, stop) in enumerate(truth.branches):
-        if n != 0 and n in truth.parent:
-            continue
-        k, toward = (start + 2, start + 1) if n == 0 else (stop - 3, stop - 2)
-        normal = truth.points[toward] - truth.points[k]
-        normal /= np.linalg.norm(normal)
-        r = truth.radius[k]
-        surface = clip_by_plane(surface, truth.points[k], normal, within=3 * r)
-        cuts.append((truth.points[k], normal, r, n))  # n: the branch
+    surface, cuts = cut_open(extract_vessel_surface(phantom.volume, truth.points[6], lower=0.5).surface, truth, depth=2)
     field = surface_boundary_field(surface)
     assert len(field.ends) == len(cuts) == 3
     for point, normal, r, _ in cuts:

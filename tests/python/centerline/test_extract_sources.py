@@ -9,10 +9,10 @@ import pytest
 import meshloom
 from meshloom.centerline import BoundaryField, CenterlineTree, extract, extract_from_field
 from meshloom.centerline.extract import END_REACH, _join_ends
-from meshloom.examples.centerline_truth import compare_centerlines
+from meshloom.examples.centerline_truth import compare_centerlines, cut_open
 from meshloom.examples.phantoms import make_phantom
 from meshloom.pipeline.vessel_surface import extract_vessel_surface
-from meshloom.surface import TriangleSurface, clip_by_plane
+from meshloom.surface import TriangleSurface
 
 SPACING = (0.3, 0.3, 0.4)
 
@@ -28,16 +28,7 @@ def opened_surface(tree_phantom):
     with the cut planes (point, outward normal, true radius)."""
     truth = tree_phantom.truth
     surface = extract_vessel_surface(tree_phantom.volume, truth.points[6], lower=0.5).surface
-    cuts = []
-    for n, (start, stop) in enumerate(truth.branches):
-        if n != 0 and n in truth.parent:
-            continue
-        k, toward = (start + 2, start + 1) if n == 0 else (stop - 3, stop - 2)
-        normal = truth.points[toward] - truth.points[k]
-        normal /= np.linalg.norm(normal)
-        surface = clip_by_plane(surface, truth.points[k], normal, within=3 * truth.radius[k])
-        cuts.append((truth.points[k], normal, truth.radius[k]))
-    return surface, cuts
+    return cut_open(surface, truth, depth=2)
 
 
 def test_a_surface_with_open_ends_has_them_as_its_branch_ends(tree_phantom, opened_surface):
@@ -47,7 +38,7 @@ def test_a_surface_with_open_ends_has_them_as_its_branch_ends(tree_phantom, open
     assert len(tree.branches) == 3 and len(tree.branch_points) == 1 and len(tree.end_points) == 3
     ends = tree.info["ends"]
     assert len(ends) == 3 and all(e["joined"] for e in ends)
-    for point, _, r in cuts:  # each cut's centre is a tree end, on the true axis
+    for point, _, r, _ in cuts:  # each cut's centre is a tree end, on the true axis
         nearest = np.min(np.linalg.norm(tree.points[tree.end_points] - point, axis=1))
         assert nearest < 0.15 * r
     root_cut = cuts[0]  # the truth's root is the thickest cut: the tree's root

@@ -4,15 +4,14 @@ import json
 import subprocess
 import sys
 
-import numpy as np
 import pytest
 
 from meshloom.cli import main
+from meshloom.examples.centerline_truth import cut_open
 from meshloom.examples.phantoms import make_phantom, write_truth
 from meshloom.io import read_surface, write_surface, write_volume
 from meshloom.io.centerlines import read_centerlines
 from meshloom.pipeline.vessel_surface import extract_vessel_surface
-from meshloom.surface import clip_by_plane
 
 
 @pytest.fixture(scope="module")
@@ -23,11 +22,7 @@ def y_files(tmp_path_factory):
     truth = phantom.truth
     write_volume(folder / "y.nii.gz", phantom.volume)
     write_truth(folder / "y.truth.json", truth)
-    surface = extract_vessel_surface(phantom.volume, truth.seed_point, lower=0.5).surface
-    cuts = [(stop - 4, stop - 3) for _, stop in truth.branches[1:]] + [(truth.branches[0][0] + 3, truth.branches[0][0] + 2)]
-    for k, toward in cuts:
-        normal = truth.points[toward] - truth.points[k]
-        surface = clip_by_plane(surface, truth.points[k], normal / np.linalg.norm(normal), within=3 * truth.radius[k])
+    surface, _ = cut_open(extract_vessel_surface(phantom.volume, truth.seed_point, lower=0.5).surface, truth)
     write_surface(folder / "y-open.stl", surface)
     return folder, truth
 

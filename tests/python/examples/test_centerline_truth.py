@@ -9,7 +9,7 @@ import pytest
 
 import meshloom
 from meshloom.centerline import CenterlineTree
-from meshloom.examples.centerline_truth import compare_centerlines, end_points, round_cone_distance, tree_index
+from meshloom.examples.centerline_truth import compare_centerlines, cut_open, end_points, round_cone_distance, tree_index
 from meshloom.examples.phantoms import phantom_geometry
 
 SHAPE, SPACING = (64, 56, 48), (0.3, 0.35, 0.45)
@@ -242,3 +242,19 @@ def test_a_missing_branch_point_and_a_bad_voxel_are_reported():
         compare_centerlines(truth, exact, 0)
     with pytest.raises(meshloom.InputError, match="CenterlineTree"):
         compare_centerlines(truth, {"points": []}, 0.25)
+
+
+def test_cut_open_leaves_one_boundary_loop_per_end_across_the_axis():
+    from meshloom.examples.phantoms import make_phantom
+    from meshloom.pipeline.vessel_surface import extract_vessel_surface
+    from meshloom.surface import open_ends
+
+    phantom = make_phantom("y", (64, 64, 80), (0.4, 0.4, 0.4))
+    closed = extract_vessel_surface(phantom.volume, phantom.truth.seed_point, lower=0.5).surface
+    surface, cuts = cut_open(closed, phantom.truth)
+    assert [c[3] for c in cuts] == [0, 1, 2]  # the root's start, then each leaf's end
+    ends = open_ends(surface)
+    assert len(ends) == 3
+    for point, normal, radius, _ in cuts:
+        end = min(ends, key=lambda e: np.linalg.norm(e.centre - point))
+        assert np.linalg.norm(end.centre - point) < 0.1 * radius and end.normal @ normal > 0.99

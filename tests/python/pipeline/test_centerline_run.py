@@ -8,12 +8,12 @@ import numpy as np
 import pytest
 
 import meshloom
+from meshloom.examples.centerline_truth import cut_open
 from meshloom.examples.phantoms import make_phantom
 from meshloom.io import read_surface
 from meshloom.io.centerlines import read_centerlines
 from meshloom.pipeline.centerline_run import centerline_files, run_centerlines
 from meshloom.pipeline.vessel_surface import extract_vessel_surface
-from meshloom.surface import clip_by_plane
 
 VOXEL = 0.4
 
@@ -63,14 +63,7 @@ def test_an_image_run_writes_every_file_and_scores_against_the_truth(y_phantom, 
 
 def test_a_surface_run_takes_its_open_ends_as_branch_ends(y_phantom, tmp_path):
     truth = y_phantom.truth
-    surface = extract_vessel_surface(y_phantom.volume, truth.seed_point, lower=0.5).surface
-    for start, stop in truth.branches[1:]:  # open each daughter's far end and the root's start
-        k = stop - 4
-        normal = truth.points[k + 1] - truth.points[k]
-        surface = clip_by_plane(surface, truth.points[k], normal / np.linalg.norm(normal), within=3 * truth.radius[k])
-    k = truth.branches[0][0] + 3
-    normal = truth.points[k - 1] - truth.points[k]
-    surface = clip_by_plane(surface, truth.points[k], normal / np.linalg.norm(normal), within=3 * truth.radius[k])
+    surface, _ = cut_open(extract_vessel_surface(y_phantom.volume, truth.seed_point, lower=0.5).surface, truth)
     files = centerline_files(tmp_path / "cl.vtp", pictures=False)
     run = run_centerlines(surface, files, truth=truth, progress=False)
     assert run.report["input"] == "surface" and run.pictures == []
