@@ -99,7 +99,7 @@ def _render_vtk(surface: TriangleSurface, tree: CenterlineTree, path: Path, size
     lines.GetPointData().SetScalars(radius)
     tube = vtkTubeFilter()  # thin tubes: lines of one pixel vanish on a large picture
     tube.SetInputData(lines)
-    tube.SetRadius(0.06 * float(np.median(tree.radius)))
+    tube.SetRadius(0.12 * float(np.median(tree.radius)))
     tube.SetNumberOfSides(8)
     axis_mapper = vtkPolyDataMapper()
     axis_mapper.SetInputConnection(tube.GetOutputPort())
