@@ -7,6 +7,8 @@ cpp/include/meshloom/centerline/:
   (its sub-voxel boundary points of the vessel grown from a seed) or a surface (its vertices);
 - extract (7.3.2): the tree from those points by the vector field on their Delaunay
   tetrahedrization; ``extract(volume_or_surface, ...)`` runs both steps;
+- image_radii: an image's radii from the blur models of a cylinder (the wall peaks, the centre
+  intensity);
 - sacs: saccular aneurysms, which the centerlines pass (a branch drawn into a sac removed) and
   the report marks;
 - reconstruct (7.3.3): the segment table, the angles at branch points, the tree as one closed

@@ -97,8 +97,9 @@ MIN_EDGE_COVERAGE = 0.1    # boundary points per voxel face of the segmentation'
 @dataclass
 class BoundaryField:
     """Boundary points, inward unit vectors, the root and the open ends of a vessel (see the
-    module documentation). ``source`` "image" or "surface"; ``mask`` the segmentation (images);
-    ``info`` what was done (thresholds, counts, seconds, ...)."""
+    module documentation). ``source`` "image" or "surface"; ``mask`` the segmentation and
+    ``image`` the volume itself (images: the centerlines' radii read its intensity); ``info`` what
+    was done (thresholds, counts, blur, seconds, ...)."""
 
     points: np.ndarray
     inward: np.ndarray
@@ -107,6 +108,7 @@ class BoundaryField:
     source: str = "image"
     mask: Volume | None = None
     info: dict = field(default_factory=dict)
+    image: Volume | None = None
 
     def __len__(self) -> int:
         return len(self.points)
@@ -389,10 +391,11 @@ def image_boundary_field(volume: Volume, seeds, *, seeds_in: str = "physical", l
     info = {"thresholds": None if thresholds is None else [float(v) if np.isfinite(v) else None for v in thresholds],
             "bright_vessel": bright, "mask_voxels": int(np.count_nonzero(inside)), "image_points": len(found),
             "band_points": len(keep), "dropped_pointing_out": int(len(keep) - len(points)),
-            "gradient_threshold": float(threshold), "blur_mm": blur,
+            "gradient_threshold": float(threshold), "blur_mm": blur, "filter_sigma_mm": sigma,
+            "background": float(np.median(np.asarray(volume.data)[::4, ::4, ::4])),
             "border_contacts_skipped": len(skipped), "border_contacts_skipped_first": skipped[:5],
             "seconds": seconds}
-    return BoundaryField(points, inward, root, ends, "image", volume.with_data(inside.astype(np.uint8)), info)
+    return BoundaryField(points, inward, root, ends, "image", volume.with_data(inside.astype(np.uint8)), info, volume)
 
 
 # ----------------------------------------------------------------------------------- from a surface

@@ -38,9 +38,9 @@ from .._arrays import real_array
 from .._core import InputError
 from .._core import centerline as _centerline
 from ..progress import ProgressArg, progress_callback
-from ..image.boundary_points import cylinder_radius_from_peak
 from ..surface.triangle_surface import TriangleSurface
 from .boundary_field import BoundaryField, boundary_field, image_boundary_field, surface_boundary_field
+from .image_radii import image_radii
 from .sacs import find_sacs
 from .tree import CenterlineTree
 
@@ -123,8 +123,6 @@ def face_singularity(corners, vectors) -> FaceSingularity:
 # The front-ends' keywords (boundary_field), told apart from the extraction's OPTIONS.
 FIELD_OPTIONS = (set(inspect.signature(image_boundary_field).parameters)
                  | set(inspect.signature(surface_boundary_field).parameters)) - {"volume", "surface", "seeds", "progress"}
-# The least radius of an image's centerline, in blurs (see _vessel_radii).
-RADIUS_FLOOR = 0.25
 # An open end joins the tree end nearest its centre within this many of its radii.
 END_REACH = 3.0
 
@@ -172,21 +170,10 @@ def _join_ends(tree: CenterlineTree, ends) -> tuple[CenterlineTree, list[dict]]:
     return joined, records
 
 
-def _vessel_radii(tree: CenterlineTree, blur: float) -> CenterlineTree:
-    """``tree`` with its radii, the distances of an image's magnitude peaks from the line, turned into
-    the radii of the cylinders that blur to them (cylinder_radius_from_peak), at least RADIUS_FLOOR of
-    the blur: a peak within one blur of the line is a vessel thinner than the image resolves."""
-    peak = tree.radius
-    radius = np.maximum(cylinder_radius_from_peak(peak, blur), RADIUS_FLOOR * blur)
-    info = dict(tree.info, radius_model={"blur_mm": blur, "model": "solid cylinder blurred by a Gaussian",
-                                         "floored": int(np.count_nonzero(radius == RADIUS_FLOOR * blur))})
-    return CenterlineTree(tree.points, radius, tree.branches, tree.parent, info=info)
-
-
 def extract_from_field(field: BoundaryField, *, progress: ProgressArg = None, **options) -> CenterlineTree:
     """The centerline tree of a boundary field (meshloom.centerline.boundary_field): extract_from_points
-    on its points and inward vectors from its root; an image's radii corrected for the blur
-    (_vessel_radii, ``tree.info["radius_model"]``); then each open end's centre joined to the tree
+    on its points and inward vectors from its root; an image's radii from the blur models of
+    meshloom.centerline.image_radii (``tree.info["radius_model"]``); then each open end's centre joined to the tree
     end that reaches toward it (``tree.info["ends"]`` says which were joined, and why not); last,
     the saccular aneurysms: a branch drawn into a sac removed, each sac reported
     (meshloom.centerline.sacs, ``tree.info["sacs"]``).
@@ -196,7 +183,9 @@ def extract_from_field(field: BoundaryField, *, progress: ProgressArg = None, **
     tree = extract_from_points(field.points, field.inward, root=field.root, progress=progress, **options)
     blur = field.info.get("blur_mm")
     if field.source == "image" and blur:
-        tree = _vessel_radii(tree, blur)
+        radius, model = image_radii(tree.points, tree.radius, blur, field.image, field.info.get("filter_sigma_mm"),
+                                    field.info.get("background"))
+        tree = CenterlineTree(tree.points, radius, tree.branches, tree.parent, info=dict(tree.info, radius_model=model))
     tree, records = _join_ends(tree, field.ends)
     centres = [r["centre_mm"] for r in records if r["joined"]]
     tree, sacs = find_sacs(tree, field.points, centres, blur if field.source == "image" else None)
