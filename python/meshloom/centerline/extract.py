@@ -25,7 +25,9 @@ bright vessel: negate them). In short:
 inward vectors, the root and the open ends from an image with a seed or from a surface
 (boundary_field), then this extraction, and joins each open end (an inlet or outlet of a surface,
 a cut of the image border) to the tree end that reaches toward it, so that the ends' centres are the
-branch ends (``extract_from_field``).
+branch ends (``extract_from_field``); an image's radii come from the blur models of
+meshloom.centerline.image_radii, and a branch drawn into a saccular aneurysm is removed and the sac
+reported (meshloom.centerline.sacs).
 """
 from __future__ import annotations
 
