@@ -149,7 +149,8 @@ SECTIONS = [("airfoil", "Airfoil grids"), ("elliptic", "Elliptic 2-D: control fu
             ("isosurface", "Iso-surfaces"),
             ("image", "Segmentation and boundary points"), ("loops", "Loop removal"),
             ("fuzzy_pictures", "Fuzzy connectedness and pictures"),
-            ("centerlines", "Centerlines beside VMTK and kimimaro")]
+            ("centerlines", "Centerlines beside VMTK and kimimaro"),
+            ("centerline_accuracy", "Centerline accuracy across the phantoms")]
 
 
 def run_sections(names: list[str], machine: str, output: str | None) -> int:
