@@ -26,7 +26,8 @@ From an image (the seed's chapter: the gradient directions at the sub-voxel boun
    curvature correction: ``info["blur_mm"]``, the median profile width (scanner and filter), lets
    the radii be corrected by the exact blur model of a cylinder instead
    (meshloom.image.cylinder_radius_from_peak), which holds for vessels down to the blur's width,
-   where the first-order shift overshoots (the ends' radii here, the centerlines' in extract);
+   where the first-order shift overshoots (the ends' radii here; the centerlines' in
+   meshloom.centerline.image_radii, which also reads the intensity of ``image``);
 3. inward: boundary_points' normals point from bright to dark, out of a bright vessel. The mask
    decides: the vessel is bright when, for most points, the mask (interpolated) is higher a voxel
    behind the normal than a voxel ahead of it; a point whose vector then points out of the mask
@@ -82,8 +83,9 @@ from ..surface.triangle_surface import TriangleSurface, require_surface
 __all__ = ["WALL_THRESHOLD_FRACTION", "BoundaryField", "boundary_field", "image_boundary_field", "surface_boundary_field",
            "BACKGROUND_FRACTION", "END_MIN_VOXELS", "END_MIN_COSINE", "END_DEPTH", "THIN_RADIUS", "MIN_EDGE_COVERAGE"]
 
-# Of boundary_points' default gradient threshold (half the strongest walls'): within the band a quarter
-# of the strongest still lies 3x above the noise of 10 % noise (the tree phantom's gradients).
+# Of boundary_points' default gradient threshold (half the strongest walls'): a quarter of the strongest
+# walls lies 2x above the 99th percentile of the gradient of 10 % noise (the tree phantom's), and the
+# band keeps the rest of the image's noise away.
 WALL_THRESHOLD_FRACTION = 0.5
 BACKGROUND_FRACTION = 0.4  # a segmentation this large is the background (as pipeline.vessel_surface)
 END_MIN_VOXELS = 7         # a cross-section of a 3-voxel vessel: pi 1.5^2
