@@ -31,8 +31,8 @@ from ..structured import MultiBlockGrid, StructuredGrid, find_connections
 from ..structured.elliptic import elliptic
 from ..structured.quality import cut_kink, grid_quality
 from . import case_figures
-from .jobs import load_job, run_job
 from .centerline_run import centerline_files, run_centerlines
+from .jobs import load_job, run_job
 from .vessel_surface import extract_vessel_surface
 
 
@@ -286,13 +286,16 @@ def _vessel_cases(folder: Path) -> tuple[list[tuple], dict]:
 
 
 def _centerline_cases(folder: Path, phantoms: dict) -> list[tuple]:
-    """Centerlines, radii, branch graph and reconstruction (issue 15, chapter 7.3) of the tree phantom
-    and of a Y bifurcation with 0.25 mm voxels (the benchmark's case), each scored against its exact
-    axes, with the two pictures, the segment table and the report."""
+    """Centerlines, radii, branch graph and reconstruction (issue 15, chapter 7.3) of the tree phantom,
+    of a Y bifurcation with 0.25 mm voxels (the benchmark's case) and of a saccular aneurysm on a Y,
+    each scored against its exact axes, with the two pictures, the segment table and the report."""
     y = make_phantom("y", shape=(128, 128, 160), spacing=(0.25, 0.25, 0.25))
     y.write(folder / "centerlines-y-image.nii.gz")
+    sac = make_phantom("aneurysm")
+    sac.write(folder / "centerlines-aneurysm-image.nii.gz")
     cases = [("centerlines-y", y, "Y bifurcation 128 x 128 x 160, 0.25 mm, 60 deg between the daughters"),
-             ("centerlines-tree", phantoms["vessel-tree"], "the vessel-tree phantom's image, from its seed")]
+             ("centerlines-tree", phantoms["vessel-tree"], "the vessel-tree phantom's image, from its seed"),
+             ("centerlines-aneurysm", sac, "saccular aneurysm on a Y: the centerlines pass it, the report marks it")]
     rows = []
     for name, phantom, what in cases:
         files = centerline_files(folder / f"{name}.vtp", reconstruction=folder / f"{name}-reconstruction.vtp",
@@ -304,7 +307,8 @@ def _centerline_cases(folder: Path, phantoms: dict) -> list[tuple]:
         angles = [abs(e) for m in found["matches"] for e in m["daughter_angle_errors_deg"] + m["parent_angle_errors_deg"]]
         rows.append((name, run.report["branches"], f"{found['matched']} of {found['true']}", found["spurious"],
                      truth["axis_distance_voxel"]["mean"], truth["radius_error"]["all"]["mean_percent"],
-                     float(np.median(angles)) if angles else float("nan"), run.report["seconds"]["extraction"], what))
+                     float(np.median(angles)) if angles else float("nan"), len(run.report["sacs"]),
+                     run.report["seconds"]["extraction"], what))
         print(f"  {name:20s} {rows[-1][1]:>9} branches  branch points {rows[-1][2]}  axis {rows[-1][4]:.3f} voxel  "
               f"radius {rows[-1][5]:+.2f} %")
     return rows
@@ -356,17 +360,18 @@ def run_demo(folder: Path) -> Path:
                 "exact surface)."]
     centerlines = _centerline_cases(folder, phantoms)
     summary += ["", "| centerline case | branches | branch points found | spurious | mean distance to the exact axis "
-                "[voxel] | mean radius error [%] | median angle error [deg] | seconds | what |",
-                "|---|---:|---:|---:|---:|---:|---:|---:|---|"]
-    summary += [f"| {n} | {b} | {f} | {sp} | {d:.3f} | {r:+.2f} | {a:.2f} | {s:.2f} | {w} |"
-                for n, b, f, sp, d, r, a, s, w in centerlines]
+                "[voxel] | mean radius error [%] | median angle error [deg] | sacs | seconds | what |",
+                "|---|---:|---:|---:|---:|---:|---:|---:|---:|---|"]
+    summary += [f"| {n} | {b} | {f} | {sp} | {d:.3f} | {r:+.2f} | {a:.2f} | {k} | {s:.2f} | {w} |"
+                for n, b, f, sp, d, r, a, k, s, w in centerlines]
     summary += ["", "Centerline cases: NAME.vtp (one polyline per branch: point array Radius in mm, cell arrays "
                 "BranchId and ParentBranchId), NAME-report.json (branches, bifurcations with their angles, the "
                 "segment table, timings, the errors against the exact axes), NAME-segments.csv, "
                 "NAME-reconstruction.vtp (the tree from truncated cones, one closed surface), NAME-mip.png (the "
                 "image's MIP with the centerlines coloured by radius) and NAME.png (the vessel surface translucent "
-                "with the centerlines and branch points). Errors are measured away from the branch points and ends; "
-                "angle errors are those of the bifurcation vectors fitted from 2 to 5 radii past each branch point."]
+                "with the centerlines and branch points); sacs: the saccular aneurysms the report marks. Errors are "
+                "measured away from the branch points and ends; angle errors are those of the bifurcation vectors "
+                "fitted from 2 to 5 radii past each branch point."]
     write_text(folder / "summary.md", "\n".join(summary) + "\n")
     print(f"demo written to {folder.resolve()} (summary.md lists the cases)")
     return folder

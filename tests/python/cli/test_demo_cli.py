@@ -85,9 +85,11 @@ def test_demo_writes_every_case(tmp_path):
         assert report["distance_to_truth"]["rms_voxel"] < 0.3
         assert (tmp_path / f"{case}.vtp").exists() and (tmp_path / f"{case}-image.truth.json").exists()
     centerlines = [line.split("|") for line in centerline_table.splitlines()[2:] if line.startswith("| ")]
-    assert [r[1].strip() for r in centerlines] == ["centerlines-y", "centerlines-tree"]
+    assert [r[1].strip() for r in centerlines] == ["centerlines-y", "centerlines-tree", "centerlines-aneurysm"]
     assert centerlines[0][3].strip() == "1 of 1" and int(centerlines[0][4]) == 0  # the Y's one branch point
-    for case in ("centerlines-y", "centerlines-tree"):
+    assert [int(r[8]) for r in centerlines] == [0, 0, 1]  # the aneurysm's sac, marked
+    assert centerlines[2][3].strip() == "1 of 1" and int(centerlines[2][2]) == 3  # passed, not branched into
+    for case in ("centerlines-y", "centerlines-tree", "centerlines-aneurysm"):
         for picture in (f"{case}.png", f"{case}-mip.png"):
             assert (tmp_path / picture).read_bytes()[:8] == PNG
         tree = io.read_centerlines(tmp_path / f"{case}.vtp")
