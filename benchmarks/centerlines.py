@@ -35,8 +35,9 @@ become CenterlineTrees (split at vertices of degree != 2, rooted at the end near
 
 Timing and memory. A fresh process per call, the tools taking turns (3 rounds on the Y, 2 on the
 tree), the best time kept. "seconds": the wall clock of the tool's own calls (VMTK: centerlines,
-branches, bifurcation vectors; meshloom: the one extract call); "process s": the whole subprocess
-with interpreter start, imports and file input/output. Peak: growth of the resident set's
+branches, bifurcation vectors; meshloom: the one extract call), each tool's libraries loaded before
+the clock (VMTK's modules; meshloom and the scipy modules it calls), their import time in the notes;
+"process s": the whole subprocess with interpreter start, imports and file input/output. Peak: growth of the resident set's
 high-water mark over the resident set once the input is loaded (benchmarks/memory.py PeakGrowth in
 meshloom's process, the same VmHWM reset and reading in the peers' drivers, peers.PeakMeter),
 the least of the rounds, MiB and over the phantom image's bytes (float32).
@@ -174,7 +175,15 @@ def _meshloom_child(kind: str, work: str) -> None:
     its peak memory growth over the process once the input is loaded."""
     from memory import PeakGrowth
 
+    started = time.perf_counter()
+    # The libraries meshloom's calls load on first use, loaded before the clock as VMTK's are (its
+    # imports are timed apart too).
+    import scipy.ndimage  # noqa: F401
+    import scipy.sparse.csgraph  # noqa: F401
+    import scipy.spatial  # noqa: F401
+
     from meshloom import centerline
+    imports = time.perf_counter() - started
 
     work = Path(work)
     options = MESHLOOM[kind][1]
@@ -199,7 +208,7 @@ def _meshloom_child(kind: str, work: str) -> None:
              parent=tree.parent)
     front = tree.info.get("boundary_field", {}).get("seconds", {})
     (work / f"meshloom-{kind}-result.json").write_text(json.dumps({
-        "seconds_total": seconds, "peak_bytes": peak.bytes, "peak_exact": peak.exact,
+        "seconds_total": seconds, "peak_bytes": peak.bytes, "peak_exact": peak.exact, "import_seconds": imports,
         "stages": {**{f"front-end {k}": float(v) for k, v in front.items()},
                    **{f"extraction {k}": float(v) for k, v in tree.info["seconds"].items()}},
         "input_points": int(tree.info["diagnostics"].get("points", 0))}))
@@ -445,7 +454,8 @@ def run() -> list[str]:
                 r = runs[f"meshloom-{kind}"]
                 stages = ", ".join(f"{k} {v:.2f}" for k, v in r["stages"].items() if not k.endswith("total"))
                 notes.append(f"{short}, {MESHLOOM[kind][0]}: {r['input_points']:,} wall points; stages (s): {stages}; "
-                             f"every round (s): {', '.join(f'{s:.2f}' for s in r['seconds_all'])}.")
+                             f"imports {r['import_seconds']:.1f} s; every round (s): "
+                             f"{', '.join(f'{s:.2f}' for s in r['seconds_all'])}.")
             v = runs["vmtk"]
             s = v["seconds"]
             notes.append(f"{short}, VMTK: {v['centerline_paths'] - v['failed_paths']} of {v['centerline_paths']} "

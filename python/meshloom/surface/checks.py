@@ -15,6 +15,8 @@
 """
 from __future__ import annotations
 
+from concurrent.futures import ThreadPoolExecutor
+
 import numpy as np
 
 from .._core import InputError
@@ -122,6 +124,21 @@ def check_surface(surface: TriangleSurface, *, intersections: bool = True) -> No
     if not np.all(np.isfinite(surface.points)):
         raise InputError("the surface has non-finite (NaN or infinite) point coordinates")
     p, t = surface.points, surface.triangles
+    # The self-intersection test (C++, the GIL released) runs beside the others; its finding is
+    # named only when they find nothing, so the first problem named does not change.
+    with ThreadPoolExecutor(max_workers=1) as pool:
+        crossing = pool.submit(self_intersections, surface) if intersections else None
+        _check_all_but_intersections(surface)
+        pairs = crossing.result() if crossing is not None else np.zeros((0, 2), np.int64)
+    if len(pairs):
+        i, j = (int(v) for v in pairs[0])
+        where = surface.points[surface.triangles[[i, j]].reshape(-1)].mean(axis=0)
+        raise InputError(f"the surface intersects itself: {len(pairs)} pair(s) of triangles cross, the first "
+                         f"{i} and {j} near {_at(where)}; a vessel wall must not pass through itself")
+
+
+def _check_all_but_intersections(surface: TriangleSurface) -> None:
+    p, t = surface.points, surface.triangles
     problems = (  # (what was found, its message from the count and the first one)
         (degenerate_triangles, lambda n, k: f"{n} degenerate (zero-area) triangle(s), the first {k} with corners "
                                             f"{t[k].tolist()} at {_at(p[t[k]].mean(axis=0))}: remove them (or merge "
@@ -138,10 +155,3 @@ def check_surface(surface: TriangleSurface, *, intersections: bool = True) -> No
         if len(found):
             raise InputError(message(len(found), found[0].tolist()))
     check_units(surface)
-    if intersections:
-        pairs = self_intersections(surface)
-        if len(pairs):
-            i, j = (int(v) for v in pairs[0])
-            where = surface.points[surface.triangles[[i, j]].reshape(-1)].mean(axis=0)
-            raise InputError(f"the surface intersects itself: {len(pairs)} pair(s) of triangles cross, the first "
-                             f"{i} and {j} near {_at(where)}; a vessel wall must not pass through itself")
