@@ -19,7 +19,11 @@ from ..surface.triangle_surface import TriangleSurface
 from .reconstruct import FIT_FROM, FIT_TO, MAX_EVALUATIONS, Bifurcation, SegmentTable
 from .reconstruct import bifurcations as _bifurcations, reconstruct as _reconstruct, segments as _segments
 
-__all__ = ["BranchPoint", "CenterlineTree"]
+__all__ = ["BranchPoint", "CenterlineTree", "RADIUS", "BRANCH_ID", "PARENT_BRANCH_ID"]
+
+# The array names of a tree in VTK (to_vtk, meshloom.io.write_centerlines): the contract with
+# ParaView and VMTK scripts.
+RADIUS, BRANCH_ID, PARENT_BRANCH_ID = "Radius", "BranchId", "ParentBranchId"
 
 
 @dataclass(frozen=True)
@@ -93,6 +97,35 @@ class CenterlineTree:
         """The tree's truncated cones as one closed, 2-manifold, outward surface, mm
         (meshloom.centerline.reconstruct.reconstruct)."""
         return _reconstruct(self, resolution, ends=ends, max_evaluations=max_evaluations, progress=progress)
+
+    def to_vtk(self):
+        """The tree as a vtkPolyData (needs the vtk package): one polyline per branch, the polylines
+        of a branch point sharing it, point array ``Radius`` (mm), cell arrays ``BranchId`` and
+        ``ParentBranchId`` (-1 for the root), as meshloom.io.write_centerlines writes it."""
+        try:
+            from vtkmodules.util.numpy_support import numpy_to_vtk, numpy_to_vtkIdTypeArray
+            from vtkmodules.vtkCommonCore import vtkPoints
+            from vtkmodules.vtkCommonDataModel import vtkCellArray, vtkPolyData
+        except ImportError as exc:
+            raise ImportError("CenterlineTree.to_vtk needs the vtk package (pip install vtk); "
+                              "meshloom.io.write_centerlines writes the .vtp without it") from exc
+        points = vtkPoints()
+        points.SetData(numpy_to_vtk(self.points, deep=True))
+        lines = vtkCellArray()
+        offsets = np.concatenate([[0], np.cumsum([len(b) for b in self.branches])]).astype(np.int64)
+        lines.SetData(numpy_to_vtkIdTypeArray(offsets, deep=True),
+                      numpy_to_vtkIdTypeArray(np.concatenate(self.branches).astype(np.int64), deep=True))
+        poly = vtkPolyData()
+        poly.SetPoints(points)
+        poly.SetLines(lines)
+        for data, name, values in ((poly.GetPointData(), RADIUS, self.radius),
+                                   (poly.GetCellData(), BRANCH_ID, np.arange(len(self.branches), dtype=np.int32)),
+                                   (poly.GetCellData(), PARENT_BRANCH_ID, self.parent.astype(np.int32))):
+            array = numpy_to_vtk(np.ascontiguousarray(values), deep=True)
+            array.SetName(name)
+            data.AddArray(array)
+        poly.GetPointData().SetActiveScalars(RADIUS)
+        return poly
 
     def __repr__(self) -> str:
         return (f"CenterlineTree({len(self.points)} points, {len(self.branches)} branches, "

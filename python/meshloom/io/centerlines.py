@@ -17,13 +17,12 @@ from xml.etree import ElementTree as ET
 import numpy as np
 
 from .._core import InputError
-from ..centerline.tree import CenterlineTree
+from ..centerline.tree import BRANCH_ID, PARENT_BRANCH_ID, RADIUS, CenterlineTree
 from ..files import read_bytes
 from ._vtk_xml import ArrayReader, checked_arrays, data_array, parse_vtk_xml, write_xml
 
 __all__ = ["write_centerlines", "read_centerlines", "RADIUS", "BRANCH_ID", "PARENT_BRANCH_ID"]
 
-RADIUS, BRANCH_ID, PARENT_BRANCH_ID = "Radius", "BranchId", "ParentBranchId"
 _VMTK_RADIUS = "MaximumInscribedSphereRadius"
 
 

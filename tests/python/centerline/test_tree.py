@@ -44,3 +44,29 @@ def test_a_y_has_one_branch_point_three_ends_and_its_lines():
 def test_malformed_trees_are_input_errors(change, words):
     with pytest.raises(meshloom.InputError, match=words):
         y_tree(**change)
+
+
+def test_to_vtk_is_the_tree_with_its_contract_arrays(tmp_path):
+    from vtkmodules.vtkIOXML import vtkXMLPolyDataWriter
+
+    from meshloom.io.centerlines import read_centerlines
+
+    points = np.array([[0, 0, 0], [1, 0, 0], [2, 0, 0], [3, 1, 0], [3, -1, 0]], float)
+    tree = CenterlineTree(points, [1.0, 0.9, 0.8, 0.5, 0.6], [[0, 1, 2], [2, 3], [2, 4]], [-1, 0, 0])
+    poly = tree.to_vtk()
+    assert poly.GetNumberOfPoints() == 5 and poly.GetNumberOfLines() == 3
+    radius = poly.GetPointData().GetArray("Radius")
+    assert [radius.GetValue(k) for k in range(5)] == [1.0, 0.9, 0.8, 0.5, 0.6]
+    parent = poly.GetCellData().GetArray("ParentBranchId")
+    assert [parent.GetValue(k) for k in range(3)] == [-1, 0, 0]
+    assert [poly.GetCellData().GetArray("BranchId").GetValue(k) for k in range(3)] == [0, 1, 2]
+    # written by VTK itself, read back as the same tree
+    writer = vtkXMLPolyDataWriter()
+    writer.SetFileName(str(tmp_path / "tree.vtp"))
+    writer.SetInputData(poly)
+    assert writer.Write() == 1
+    back = read_centerlines(tmp_path / "tree.vtp")
+    np.testing.assert_array_equal(back.points, tree.points)
+    np.testing.assert_array_equal(back.radius, tree.radius)
+    assert [b.tolist() for b in back.branches] == [b.tolist() for b in tree.branches]
+    assert back.parent.tolist() == [-1, 0, 0]
