@@ -38,7 +38,8 @@ def add_command(sub) -> None:
                                    "with no picking. Writes the centerlines (.vtp: point array Radius in mm, cell "
                                    "arrays BranchId and ParentBranchId, one polyline per branch, the polylines of a "
                                    "branch point sharing it), NAME-report.json (branches, bifurcations with their "
-                                   "angles, the segment table, timings; the errors against the exact axes when a "
+                                   "angles, the segment table, the saccular aneurysms found, which the centerlines "
+                                   "pass, timings; the errors against the exact axes when a "
                                    "phantom's .truth.json lies beside the image), NAME-mip.png (images) and "
                                    "NAME.png. Lengths in mm, angles in degrees.")
     p.add_argument("input", help="volume file or DICOM folder (with --seed), or a surface file "
