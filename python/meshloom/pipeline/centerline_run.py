@@ -189,8 +189,9 @@ def run_centerlines(source, files: CenterlineFiles, *, seeds=None, seeds_in: str
         "files": {k: str(v) for k, v in vars(files).items() if v is not None},
     }
     if truth is not None:
-        voxel = float(np.mean(source.spacing)) if isinstance(source, Volume) else float(np.median(
-            np.linalg.norm(np.diff(tree.points[tree.branches[tree.root]], axis=0), axis=1)))
+        # the unit of the distances: an image's finest spacing; a surface's wall point spacing
+        voxel = (float(min(source.spacing)) if isinstance(source, Volume)
+                 else float(tree.info["diagnostics"]["point_spacing"]))
         report["truth"] = compare_centerlines(truth, tree, voxel, fit_from=fit_from, fit_to=fit_to)
     run.report = report = _json_safe(report)
     write_text(files.report, json.dumps(report, indent=2, default=float, allow_nan=False) + "\n")
