@@ -1,11 +1,12 @@
 """Pictures of centerline trees, written as PNG files without a display.
 
 - plot_centerlines_mip: the maximum-intensity projection of the image (see plot.image.draw_mip)
-  with the centerlines drawn over it, coloured by the vessel radius (mm, with a colour bar), and
-  the branch points marked.
+  with the centerlines drawn over it, coloured by the vessel radius (mm, with a colour bar), the
+  branch points marked and each saccular aneurysm the extraction found (``tree.info["sacs"]``)
+  circled.
 - render_centerlines: the vessel surface, translucent, with the centerlines inside it coloured by
-  radius and a sphere at each branch point (VTK offscreen through EGL when the wheel has it,
-  matplotlib otherwise, as render_surface).
+  radius, a sphere at each branch point and a wire sphere around each sac (VTK offscreen through
+  EGL when the wheel has it, matplotlib otherwise, as render_surface).
 """
 from __future__ import annotations
 
@@ -24,6 +25,13 @@ __all__ = ["plot_centerlines_mip", "render_centerlines", "RADIUS_COLOURS"]
 
 RADIUS_COLOURS = "viridis"  # the colour map of the radius, thin (dark) to wide (yellow)
 BRANCH_POINT_COLOUR = "#ff3030"
+SAC_COLOUR = "#19d3ff"  # cyan: no radius of the viridis scale has it
+
+
+def _sacs(tree: CenterlineTree) -> list[tuple[np.ndarray, float]]:
+    """(centre, radius) of each saccular aneurysm the extraction reported (meshloom.centerline.sacs)."""
+    found = (tree.info.get("sacs") or {}).get("sacs", [])
+    return [(np.asarray(s["centre_mm"], dtype=np.float64), float(s["radius_mm"])) for s in found]
 
 
 def _check_tree(tree) -> CenterlineTree:
@@ -64,6 +72,14 @@ def plot_centerlines_mip(volume: Volume, tree: CenterlineTree, path, mask=None, 
             bx, by = to_picture(tree.points[[bp.point for bp in tree.branch_points]])
             ax.scatter(bx, by, s=30, facecolors="none", edgecolors=BRANCH_POINT_COLOUR, linewidths=1.5, zorder=3,
                        label="branch points")
+        for n, (centre, radius) in enumerate(_sacs(tree)):
+            from matplotlib.patches import Circle
+
+            (cx,), (cy,) = to_picture(centre[None])
+            # the picture's axes are mm, so the sac's radius draws as it is
+            ax.add_patch(Circle((cx, cy), radius, fill=False, edgecolor=SAC_COLOUR, linewidth=1.5, linestyle="--",
+                                zorder=3, label="saccular aneurysm" if n == 0 else None))
+        if tree.branch_points or _sacs(tree):
             ax.legend(loc="lower right", fontsize=8)
         ax.set_title(title or f"centerlines over the maximum-intensity projection along {'ijk'[AXES[axis]]}")
     except BaseException:
@@ -117,6 +133,18 @@ def _render_vtk(surface: TriangleSurface, tree: CenterlineTree, path: Path, size
         marker.GetMapper().SetInputConnection(sphere.GetOutputPort())
         marker.GetProperty().SetColor(1.0, 0.19, 0.19)
         renderer.AddActor(marker)
+    for centre, radius in _sacs(tree):
+        sphere = vtkSphereSource()
+        sphere.SetCenter(*centre)
+        sphere.SetRadius(radius)
+        sphere.SetThetaResolution(24)
+        sphere.SetPhiResolution(12)
+        sac = vtkActor()
+        sac.SetMapper(vtkPolyDataMapper())
+        sac.GetMapper().SetInputConnection(sphere.GetOutputPort())
+        sac.GetProperty().SetRepresentationToWireframe()
+        sac.GetProperty().SetColor(0.1, 0.83, 1.0)
+        renderer.AddActor(sac)
     points = surface.points
     render_png(renderer, size, path, points.mean(axis=0), float(np.ptp(points, axis=0).max()), azimuth, elevation)
 
@@ -147,6 +175,11 @@ def _render_matplotlib(surface: TriangleSurface, tree: CenterlineTree, path: Pat
         if tree.branch_points:
             b = tree.points[[bp.point for bp in tree.branch_points]]
             ax.scatter(b[:, 0], b[:, 1], b[:, 2], s=40, color=BRANCH_POINT_COLOUR, depthshade=False)
+        for centre, radius in _sacs(tree):  # a ring of the sac's radius around its centre, across the view
+            u, w = np.linalg.svd(view_direction(azimuth, elevation)[None])[2][1:]
+            t = np.linspace(0, 2 * np.pi, 73)
+            ring = centre + radius * (np.cos(t)[:, None] * u + np.sin(t)[:, None] * w)
+            ax.plot(ring[:, 0], ring[:, 1], ring[:, 2], color=SAC_COLOUR, linewidth=1.5, linestyle="--")
         lo, hi = points.min(axis=0), points.max(axis=0)
         centre, half = (lo + hi) / 2, float(np.max(hi - lo)) / 2
         ax.set_xlim(centre[0] - half, centre[0] + half)
@@ -166,7 +199,8 @@ def render_centerlines(surface: TriangleSurface, tree: CenterlineTree, path, *, 
                        azimuth: float = -60.0, elevation: float = 25.0, opacity: float = 0.3,
                        backend: str = "auto", max_triangles: int = 60_000) -> Path:
     """Write a picture of ``surface`` (translucent, ``opacity`` 0-1) with ``tree``'s centerlines
-    inside it coloured by radius and a marker at each branch point, seen from ``azimuth`` /
+    inside it coloured by radius, a marker at each branch point and a wire sphere around each sac
+    the extraction reported (``tree.info["sacs"]``), seen from ``azimuth`` /
     ``elevation`` degrees (z up), to the PNG ``path``. ``backend``: "vtk", "matplotlib" or "auto"
     (as render_surface). Returns the path."""
     if not isinstance(surface, TriangleSurface) or len(surface.triangles) == 0:

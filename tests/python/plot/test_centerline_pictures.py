@@ -56,3 +56,24 @@ def test_bad_input_is_refused(tmp_path, tree_phantom):
         render_centerlines(None, tree, tmp_path / "x.png")
     with pytest.raises(meshloom.InputError, match="axis"):
         plot_centerlines_mip(ph.volume, tree, tmp_path / "x.png", axis="z")
+
+
+@pytest.mark.parametrize("picture", ["mip", "matplotlib", "auto"])
+def test_a_sac_the_extraction_reported_is_marked(tmp_path, tree_phantom, picture):
+    import matplotlib.image
+
+    ph, tree, surface = tree_phantom
+    bp = tree.points[tree.branch_points[0].point]
+    marked = CenterlineTree(tree.points, tree.radius, tree.branches, tree.parent,
+                            info={"sacs": {"sacs": [{"centre_mm": (bp + 1.0).tolist(), "radius_mm": 2.0}]}})
+
+    def draw(t, name):
+        if picture == "mip":
+            return plot_centerlines_mip(ph.volume, t, tmp_path / name)
+        return render_centerlines(surface, t, tmp_path / name, backend=picture, size=(400, 300))
+
+    def cyan(path):  # the sac's colour, which no radius of the colour scale has
+        rgb = matplotlib.image.imread(path)[..., :3]
+        return int(np.count_nonzero((rgb[..., 0] < 0.4) & (rgb[..., 1] > 0.7) & (rgb[..., 2] > 0.85)))
+
+    assert cyan(draw(marked, "sac.png")) > cyan(draw(tree, "plain.png")) + 50
