@@ -12,7 +12,7 @@ from xml.etree import ElementTree as ET
 import numpy as np
 
 from .._core import InputError
-from ..files import atomic_write
+from ..files import atomic_write, read_bytes
 
 VTK_TYPES = {
     "Int8": "i1", "UInt8": "u1", "Int16": "i2", "UInt16": "u2", "Int32": "i4", "UInt32": "u4",
@@ -39,6 +39,47 @@ def data_array(parent, name: str, values: np.ndarray, ascii: bool, **extra) -> N
     else:
         raw = values.tobytes()
         element.text = base64.b64encode(np.array([len(raw)], dtype="<u8").tobytes() + raw).decode("ascii")
+
+
+def polydata_element(points: np.ndarray, counts: dict[str, int], point_arrays: dict, cell_arrays: dict,
+                     ascii: bool):
+    """The VTKFile root and the Piece of a PolyData file with ``points`` (n, 3), the point and cell
+    arrays and the cell counts ``counts`` (of Verts, Lines, Strips, Polys; 0 when missing); the
+    caller adds the cells' connectivity."""
+    root = ET.Element("VTKFile", type="PolyData", version="1.0", byte_order="LittleEndian", header_type="UInt64")
+    piece = ET.SubElement(ET.SubElement(root, "PolyData"), "Piece", NumberOfPoints=str(len(points)),
+                          **{f"NumberOf{kind}": str(counts.get(kind, 0)) for kind in ("Verts", "Lines", "Strips",
+                                                                                        "Polys")})
+    for tag, arrays in (("PointData", point_arrays), ("CellData", cell_arrays)):
+        section = ET.SubElement(piece, tag)
+        for name, array in arrays.items():
+            data_array(section, name, array, ascii)
+    data_array(ET.SubElement(piece, "Points"), "Points", points.astype("<f8"), ascii)
+    return root, piece
+
+
+def read_polydata_piece(path):
+    """(the one Piece of the PolyData file ``path``, an ArrayReader for it); InputError for a file
+    that is not VTK XML PolyData of one piece."""
+    root, appended = parse_vtk_xml(read_bytes(path, "VTK PolyData"), path)
+    if root.get("type") != "PolyData":
+        raise InputError(f"{path}: not a VTK PolyData file (type={root.get('type')!r})")
+    reader = ArrayReader(root, appended, path)
+    pieces = root.findall("PolyData/Piece")
+    if len(pieces) != 1:
+        raise InputError(f"{path}: expected one Piece, found {len(pieces)}")
+    return pieces[0], reader
+
+
+def read_attributes(piece, reader, npoints: int, ncells: int) -> tuple[dict, dict]:
+    """(point data, cell data) of a Piece: each DataArray by name (a 1-component array flat)."""
+    data = {}
+    for tag, count in (("PointData", npoints), ("CellData", ncells)):
+        data[tag] = {}
+        for element in piece.findall(f"{tag}/DataArray"):
+            values = reader.read(element, count)
+            data[tag][element.get("Name", f"array{len(data[tag])}")] = values[:, 0] if values.shape[1] == 1 else values
+    return data["PointData"], data["CellData"]
 
 
 def write_xml(path, root) -> None:

@@ -18,8 +18,7 @@ import numpy as np
 
 from .._core import InputError
 from ..centerline.tree import BRANCH_ID, PARENT_BRANCH_ID, RADIUS, CenterlineTree
-from ..files import read_bytes
-from ._vtk_xml import ArrayReader, checked_arrays, data_array, parse_vtk_xml, write_xml
+from ._vtk_xml import checked_arrays, data_array, polydata_element, read_attributes, read_polydata_piece, write_xml
 
 __all__ = ["write_centerlines", "read_centerlines", "RADIUS", "BRANCH_ID", "PARENT_BRANCH_ID"]
 
@@ -41,15 +40,7 @@ def write_centerlines(path, tree: CenterlineTree, point_data: dict | None = None
     points = {RADIUS: tree.radius.astype("<f8"), **points}
     cells = {BRANCH_ID: np.arange(len(tree.branches), dtype="<i4"), PARENT_BRANCH_ID: tree.parent.astype("<i4"),
              **cells}
-    root = ET.Element("VTKFile", type="PolyData", version="1.0", byte_order="LittleEndian", header_type="UInt64")
-    piece = ET.SubElement(ET.SubElement(root, "PolyData"), "Piece", NumberOfPoints=str(len(tree.points)),
-                          NumberOfVerts="0", NumberOfLines=str(len(tree.branches)), NumberOfStrips="0",
-                          NumberOfPolys="0")
-    for tag, arrays in (("PointData", points), ("CellData", cells)):
-        section = ET.SubElement(piece, tag)
-        for name, array in arrays.items():
-            data_array(section, name, array, ascii)
-    data_array(ET.SubElement(piece, "Points"), "Points", tree.points.astype("<f8"), ascii)
+    root, piece = polydata_element(tree.points, {"Lines": len(tree.branches)}, points, cells, ascii)
     lines = ET.SubElement(piece, "Lines")
     data_array(lines, "connectivity", np.concatenate(tree.branches).astype("<i8"), ascii)
     data_array(lines, "offsets", np.cumsum([len(b) for b in tree.branches]).astype("<i8"), ascii)
@@ -61,14 +52,7 @@ def read_centerlines(path) -> CenterlineTree:
     naming the problem for a file that is not PolyData lines, lacks a radius array, or whose lines
     do not form one tree. The other point and cell arrays go to ``tree.info["point_data"]`` and
     ``tree.info["cell_data"]``."""
-    root, appended = parse_vtk_xml(read_bytes(path, "VTK PolyData"), path)
-    if root.get("type") != "PolyData":
-        raise InputError(f"{path}: not a VTK PolyData file (type={root.get('type')!r})")
-    reader = ArrayReader(root, appended, path)
-    pieces = root.findall("PolyData/Piece")
-    if len(pieces) != 1:
-        raise InputError(f"{path}: expected one Piece, found {len(pieces)}")
-    piece = pieces[0]
+    piece, reader = read_polydata_piece(path)
     try:
         npoints, nlines = int(piece.get("NumberOfPoints", "0")), int(piece.get("NumberOfLines", "0"))
     except ValueError:
@@ -86,23 +70,18 @@ def read_centerlines(path) -> CenterlineTree:
         raise InputError(f"{path}: the line offsets must increase")
     ids = reader.read(conn, int(ends[-1])).ravel().astype(np.int64)
     branches = np.split(ids, ends[:-1])
-    data = {}
-    for tag, count in (("PointData", npoints), ("CellData", nlines)):
-        data[tag] = {}
-        for element in piece.findall(f"{tag}/DataArray"):
-            values = reader.read(element, count)
-            data[tag][element.get("Name", f"array{len(data[tag])}")] = values[:, 0] if values.shape[1] == 1 else values
-    radius = data["PointData"].pop(RADIUS, None)
+    point_data, cell_data = read_attributes(piece, reader, npoints, nlines)
+    radius = point_data.pop(RADIUS, None)
     if radius is None:
-        radius = data["PointData"].pop(_VMTK_RADIUS, None)
+        radius = point_data.pop(_VMTK_RADIUS, None)
     if radius is None:
         raise InputError(f"{path}: no point array '{RADIUS}' (or '{_VMTK_RADIUS}') with the vessel radius")
-    data["CellData"].pop(BRANCH_ID, None)
-    parent = data["CellData"].pop(PARENT_BRANCH_ID, None)
+    cell_data.pop(BRANCH_ID, None)
+    parent = cell_data.pop(PARENT_BRANCH_ID, None)
     parent = _parents_from_ends(branches, path) if parent is None else np.asarray(parent, dtype=np.int64)
     try:
         return CenterlineTree(points, np.asarray(radius, dtype=np.float64), branches, parent,
-                              info={"point_data": data["PointData"], "cell_data": data["CellData"]})
+                              info={"point_data": point_data, "cell_data": cell_data})
     except InputError as exc:
         raise InputError(f"{path}: {exc}") from None
 

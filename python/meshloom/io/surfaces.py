@@ -16,7 +16,7 @@ import numpy as np
 from .._core import InputError
 from ..files import read_bytes
 from ..surface.triangle_surface import TriangleSurface
-from ._vtk_xml import ArrayReader, checked_arrays, data_array, parse_vtk_xml, write_xml
+from ._vtk_xml import checked_arrays, data_array, polydata_element, read_attributes, read_polydata_piece, write_xml
 
 __all__ = ["write_surface", "read_surface", "write_vtp", "read_vtp", "SURFACE_EXTENSIONS"]
 
@@ -48,15 +48,7 @@ def write_vtp(path, surface: TriangleSurface, point_data: dict | None = None, ce
     cells_data = checked_arrays(cell_data, len(surface.triangles), "cell")
     if surface.patch is not None:
         cells_data.setdefault("patch", surface.patch.astype(np.int32))
-    root = ET.Element("VTKFile", type="PolyData", version="1.0", byte_order="LittleEndian", header_type="UInt64")
-    piece = ET.SubElement(ET.SubElement(root, "PolyData"), "Piece", NumberOfPoints=str(len(surface.points)),
-                          NumberOfVerts="0", NumberOfLines="0", NumberOfStrips="0",
-                          NumberOfPolys=str(len(surface.triangles)))
-    for tag, arrays in (("PointData", points_data), ("CellData", cells_data)):
-        section = ET.SubElement(piece, tag)
-        for name, array in arrays.items():
-            data_array(section, name, array, ascii)
-    data_array(ET.SubElement(piece, "Points"), "Points", surface.points.astype("<f8"), ascii)
+    root, piece = polydata_element(surface.points, {"Polys": len(surface.triangles)}, points_data, cells_data, ascii)
     polys = ET.SubElement(piece, "Polys")
     data_array(polys, "connectivity", surface.triangles.astype("<i8").ravel(), ascii)
     data_array(polys, "offsets", np.arange(3, 3 * len(surface.triangles) + 1, 3, dtype="<i8"), ascii)
@@ -65,14 +57,7 @@ def write_vtp(path, surface: TriangleSurface, point_data: dict | None = None, ce
 
 def read_vtp(path) -> tuple[TriangleSurface, dict, dict]:
     """(surface, point_data, cell_data) from a VTK XML PolyData file of triangles."""
-    root, appended = parse_vtk_xml(read_bytes(path, "VTK PolyData"), path)
-    if root.get("type") != "PolyData":
-        raise InputError(f"{path}: not a VTK PolyData file (type={root.get('type')!r})")
-    reader = ArrayReader(root, appended, path)
-    pieces = root.findall("PolyData/Piece")
-    if len(pieces) != 1:
-        raise InputError(f"{path}: expected one Piece, found {len(pieces)}")
-    piece = pieces[0]
+    piece, reader = read_polydata_piece(path)
     counts = {}
     for what in ("Points", "Polys", "Verts", "Lines", "Strips"):
         try:
@@ -95,19 +80,14 @@ def read_vtp(path) -> tuple[TriangleSurface, dict, dict]:
     if npolys and (np.any(np.diff(np.concatenate([[0], ends])) != 3)):
         raise InputError(f"{path}: only triangles are supported; the file has polygons of other sizes")
     triangles = reader.read(conn, 3 * npolys).reshape(npolys, 3).astype(np.int64)
-    data = {}
-    for tag, count in (("PointData", npoints), ("CellData", npolys)):
-        data[tag] = {}
-        for element in piece.findall(f"{tag}/DataArray"):
-            values = reader.read(element, count)
-            data[tag][element.get("Name", f"array{len(data[tag])}")] = values[:, 0] if values.shape[1] == 1 else values
-    patch = data["CellData"].get("patch")
+    point_data, cell_data = read_attributes(piece, reader, npoints, npolys)
+    patch = cell_data.get("patch")
     try:
         surface = TriangleSurface(points.astype(np.float64), triangles,
                                   None if patch is None else np.asarray(patch, dtype=np.int32))
     except InputError as exc:
         raise InputError(f"{path}: {exc}") from None
-    return surface, data["PointData"], data["CellData"]
+    return surface, point_data, cell_data
 
 
 def write_surface(path, surface: TriangleSurface, point_data: dict | None = None,
