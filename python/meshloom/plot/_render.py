@@ -7,6 +7,7 @@ from __future__ import annotations
 
 import os
 import secrets
+from contextlib import contextmanager
 from pathlib import Path
 
 import numpy as np
@@ -130,3 +131,45 @@ def save_png(fig, path: Path, dpi: int, **options) -> None:
         os.replace(tmp, path)
     finally:
         plt.close(fig)
+
+
+@contextmanager
+def saved_figure(fig, path: Path, dpi: int, **options):
+    """Draw into the matplotlib figure ``fig`` in the with-block, then save_png it; a block that
+    raises leaves no file and closes the figure."""
+    import matplotlib.pyplot as plt
+
+    try:
+        yield fig
+    except BaseException:
+        plt.close(fig)
+        raise
+    save_png(fig, path, dpi, **options)
+
+
+def surface_axes(fig, points: np.ndarray, triangles: np.ndarray, colour, azimuth: float, elevation: float,
+                 max_triangles: int, *, two_sided: bool = False, opacity: float | None = None):
+    """3-D axes on ``fig`` showing the triangle surface (decimated to ``max_triangles``) in
+    ``colour``, lit from 30 degrees beside the view: ambient plus Lambert, back faces dark, or lit
+    alike on both sides (``two_sided``, for a translucent wall) with ``opacity``; the box cubic around
+    the surface, seen from ``azimuth`` / ``elevation``, no axes drawn. Returns the axes."""
+    from mpl_toolkits.mplot3d.art3d import Poly3DCollection
+
+    points, triangles = decimate(points, triangles, max_triangles)
+    tri = points[triangles]
+    normal = np.cross(tri[:, 1] - tri[:, 0], tri[:, 2] - tri[:, 0])
+    normal /= np.maximum(np.linalg.norm(normal, axis=1, keepdims=True), 1e-300)
+    light = normal @ view_direction(azimuth + 30, elevation + 30)
+    shade = 0.35 + 0.65 * np.abs(light) if two_sided else 0.25 + 0.75 * np.clip(light, 0, 1)
+    faces = np.clip(np.asarray(colour)[None, :] * shade[:, None], 0, 1)
+    ax = fig.add_subplot(projection="3d")
+    ax.add_collection3d(Poly3DCollection(tri, facecolors=faces, edgecolors="none", alpha=opacity))
+    lo, hi = points.min(axis=0), points.max(axis=0)
+    centre, half = (lo + hi) / 2, float(np.max(hi - lo)) / 2
+    ax.set_xlim(centre[0] - half, centre[0] + half)
+    ax.set_ylim(centre[1] - half, centre[1] + half)
+    ax.set_zlim(centre[2] - half, centre[2] + half)
+    ax.set_box_aspect((1, 1, 1), zoom=1.4)  # the 3-D axes leave wide margins otherwise
+    ax.view_init(elev=elevation, azim=azimuth)
+    ax.set_axis_off()
+    return ax

@@ -18,7 +18,7 @@ from .._core import InputError
 from ..centerline.tree import CenterlineTree
 from ..image.volume import Volume
 from ..surface.triangle_surface import TriangleSurface
-from ._render import decimate, egl_available, picture_path, render_png, save_png, view_direction, vtk_polydata
+from ._render import egl_available, picture_path, render_png, saved_figure, surface_axes, view_direction, vtk_polydata
 from .image import AXES, SURFACE_COLOUR, draw_mip, mip_figure
 
 __all__ = ["plot_centerlines_mip", "render_centerlines", "RADIUS_COLOURS"]
@@ -60,7 +60,7 @@ def plot_centerlines_mip(volume: Volume, tree: CenterlineTree, path, mask=None, 
     tree = _check_tree(tree)
     path = picture_path(path)
     fig, ax = mip_figure(volume, axis=axis)
-    try:
+    with saved_figure(fig, path, dpi, bbox_inches="tight"):
         to_picture = draw_mip(ax, volume, mask, axis=axis)
         pieces, radius = _segments(tree)
         x, y = to_picture(pieces.reshape(-1, 3))
@@ -82,12 +82,6 @@ def plot_centerlines_mip(volume: Volume, tree: CenterlineTree, path, mask=None, 
         if tree.branch_points or _sacs(tree):
             ax.legend(loc="lower right", fontsize=8)
         ax.set_title(title or f"centerlines over the maximum-intensity projection along {'ijk'[AXES[axis]]}")
-    except BaseException:
-        import matplotlib.pyplot as plt
-
-        plt.close(fig)
-        raise
-    save_png(fig, path, dpi, bbox_inches="tight")
     return path
 
 
@@ -155,19 +149,13 @@ def _render_matplotlib(surface: TriangleSurface, tree: CenterlineTree, path: Pat
 
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
-    from mpl_toolkits.mplot3d.art3d import Line3DCollection, Poly3DCollection
+    from mpl_toolkits.mplot3d.art3d import Line3DCollection
 
-    points, triangles = decimate(surface.points, surface.triangles, max_triangles)
-    tri = points[triangles]
-    normal = np.cross(tri[:, 1] - tri[:, 0], tri[:, 2] - tri[:, 0])
-    normal /= np.maximum(np.linalg.norm(normal, axis=1, keepdims=True), 1e-300)
-    shade = 0.35 + 0.65 * np.abs(normal @ view_direction(azimuth + 30, elevation + 30))
-    faces = np.clip(np.asarray(SURFACE_COLOUR)[None, :] * shade[:, None], 0, 1)
     dpi = 100
     fig = plt.figure(figsize=(size[0] / dpi, size[1] / dpi), dpi=dpi)
-    try:
-        ax = fig.add_subplot(projection="3d")
-        ax.add_collection3d(Poly3DCollection(tri, facecolors=faces, edgecolors="none", alpha=opacity))
+    with saved_figure(fig, path, dpi):
+        ax = surface_axes(fig, surface.points, surface.triangles, SURFACE_COLOUR, azimuth, elevation, max_triangles,
+                          two_sided=True, opacity=opacity)
         pieces, radius = _segments(tree)
         lines = Line3DCollection(pieces, cmap=RADIUS_COLOURS, linewidths=2.0)
         lines.set_array(radius)
@@ -175,24 +163,12 @@ def _render_matplotlib(surface: TriangleSurface, tree: CenterlineTree, path: Pat
         if tree.branch_points:
             b = tree.points[[bp.point for bp in tree.branch_points]]
             ax.scatter(b[:, 0], b[:, 1], b[:, 2], s=40, color=BRANCH_POINT_COLOUR, depthshade=False)
-        for centre, radius in _sacs(tree):  # a ring of the sac's radius around its centre, across the view
-            u, w = np.linalg.svd(view_direction(azimuth, elevation)[None])[2][1:]
-            t = np.linspace(0, 2 * np.pi, 73)
-            ring = centre + radius * (np.cos(t)[:, None] * u + np.sin(t)[:, None] * w)
+        across = np.linalg.svd(view_direction(azimuth, elevation)[None])[2][1:]  # two directions across the view
+        turn = np.linspace(0, 2 * np.pi, 73)
+        for centre, sac_radius in _sacs(tree):  # a ring of the sac's radius around its centre, across the view
+            ring = centre + sac_radius * (np.cos(turn)[:, None] * across[0] + np.sin(turn)[:, None] * across[1])
             ax.plot(ring[:, 0], ring[:, 1], ring[:, 2], color=SAC_COLOUR, linewidth=1.5, linestyle="--")
-        lo, hi = points.min(axis=0), points.max(axis=0)
-        centre, half = (lo + hi) / 2, float(np.max(hi - lo)) / 2
-        ax.set_xlim(centre[0] - half, centre[0] + half)
-        ax.set_ylim(centre[1] - half, centre[1] + half)
-        ax.set_zlim(centre[2] - half, centre[2] + half)
-        ax.set_box_aspect((1, 1, 1), zoom=1.4)
-        ax.view_init(elev=elevation, azim=azimuth)
-        ax.set_axis_off()
         fig.colorbar(lines, ax=ax, label="radius (mm)", shrink=0.6)
-    except BaseException:
-        plt.close(fig)
-        raise
-    save_png(fig, path, dpi)
 
 
 def render_centerlines(surface: TriangleSurface, tree: CenterlineTree, path, *, size=(800, 600),

@@ -19,7 +19,7 @@ import numpy as np
 from .._core import InputError
 from ..image.volume import Volume
 from ..surface.triangle_surface import TriangleSurface
-from ._render import decimate, egl_available, picture_path, render_png, save_png, view_direction, vtk_polydata
+from ._render import egl_available, picture_path, render_png, saved_figure, surface_axes, vtk_polydata
 
 __all__ = ["plot_mip", "draw_mip", "mip_figure", "render_surface"]
 
@@ -95,15 +95,9 @@ def plot_mip(volume: Volume, path, mask=None, *, axis="k", title: str | None = N
         raise InputError(f"axis must be 'i', 'j', 'k' or 0, 1, 2, got {axis!r}")
     path = picture_path(path)
     fig, ax = mip_figure(volume, axis=axis)
-    try:
+    with saved_figure(fig, path, dpi, bbox_inches="tight"):
         draw_mip(ax, volume, mask, axis=axis)
         ax.set_title(title or f"maximum-intensity projection along {'ijk'[AXES[axis]]}")
-    except BaseException:
-        import matplotlib.pyplot as plt
-
-        plt.close(fig)
-        raise
-    save_png(fig, path, dpi, bbox_inches="tight")
     return path
 
 
@@ -133,32 +127,11 @@ def _render_matplotlib(points, triangles, path: Path, size, azimuth, elevation, 
 
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
-    from mpl_toolkits.mplot3d.art3d import Poly3DCollection
 
-    points, triangles = decimate(points, triangles, max_triangles)
-    tri = points[triangles]
-    normal = np.cross(tri[:, 1] - tri[:, 0], tri[:, 2] - tri[:, 0])
-    normal /= np.maximum(np.linalg.norm(normal, axis=1, keepdims=True), 1e-300)
-    light = view_direction(azimuth + 30, elevation + 30)
-    shade = 0.25 + 0.75 * np.clip(normal @ light, 0, 1)  # ambient + Lambert; back faces stay dark
-    faces = np.clip(np.asarray(colour)[None, :] * shade[:, None], 0, 1)
     dpi = 100
     fig = plt.figure(figsize=(size[0] / dpi, size[1] / dpi), dpi=dpi)
-    try:
-        ax = fig.add_subplot(projection="3d")
-        ax.add_collection3d(Poly3DCollection(tri, facecolors=faces, edgecolors="none"))
-        lo, hi = points.min(axis=0), points.max(axis=0)
-        centre, half = (lo + hi) / 2, float(np.max(hi - lo)) / 2
-        ax.set_xlim(centre[0] - half, centre[0] + half)
-        ax.set_ylim(centre[1] - half, centre[1] + half)
-        ax.set_zlim(centre[2] - half, centre[2] + half)
-        ax.set_box_aspect((1, 1, 1), zoom=1.4)  # the 3-D axes leave wide margins otherwise
-        ax.view_init(elev=elevation, azim=azimuth)
-        ax.set_axis_off()
-    except BaseException:
-        plt.close(fig)
-        raise
-    save_png(fig, path, dpi)
+    with saved_figure(fig, path, dpi):
+        surface_axes(fig, points, triangles, colour, azimuth, elevation, max_triangles)
 
 
 def render_surface(surface: TriangleSurface, path, *, size=(800, 600), azimuth: float = -60.0,
