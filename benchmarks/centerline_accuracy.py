@@ -49,8 +49,8 @@ def _misses(score) -> list[str]:
         misses.append("radius < 6 voxels")
     if found["matched"] < found["true"] or found["spurious"]:
         misses.append("branch points")
-    angles = [abs(e) for m in found["matches"] for e in m["daughter_angle_errors_deg"] + m["parent_angle_errors_deg"]]
-    if angles and max(angles) > 0.5:
+    worst = score["angle_error_deg"]["max_abs"]
+    if worst is not None and worst > 0.5:
         misses.append("angles")
     return misses
 
@@ -71,8 +71,8 @@ def run() -> list[str]:
         score = compare_centerlines(phantom.truth, tree, float(min(phantom.volume.spacing)))
         axis, radius, found = score["axis_distance_voxel"], score["radius_error"], score["branch_points"]
         wide, thin = radius["at_least_6_voxels_across"], radius["under_6_voxels_across"]
-        angles = [abs(e) for m in found["matches"] for e in m["daughter_angle_errors_deg"] + m["parent_angle_errors_deg"]]
-        angle_cell = f"{np.median(angles):.2f} / {np.max(angles):.2f}" if angles else "-"
+        angles = score["angle_error_deg"]
+        angle_cell = "-" if angles["max_abs"] is None else f"{angles['median_abs']:.2f} / {angles['max_abs']:.2f}"
         misses = _misses(score)
         lines.append(f"| {label} | {seconds:.2f} | {axis['mean']:.3f} / {axis['p95']:.3f} | "
                      f"{_cell(wide['mean_percent'], sign=True)} / {_cell(wide['rms_percent'])} | "

@@ -329,7 +329,8 @@ def compare_centerlines(truth, tree: CenterlineTree, voxel_mm: float, *, branch_
     within 2 true radii of each, each used once), the tree's branch points that match none
     (spurious), and at each matched bifurcation the errors of the angles between daughters and of each
     daughter to the parent, both sides measured alike: lines fitted from ``fit_from`` to ``fit_to``
-    radii past the branch point (meshloom.centerline.bifurcations) on the tree and on the exact axes.
+    radii past the branch point (meshloom.centerline.bifurcations) on the tree and on the exact axes
+    (per match, where the daughters number the same on both; summarized in ``angle_error_deg``).
     JSON-able."""
     voxel_mm = positive_number(voxel_mm, "voxel_mm")
     if not isinstance(tree, CenterlineTree):
@@ -382,5 +383,8 @@ def compare_centerlines(truth, tree: CenterlineTree, voxel_mm: float, *, branch_
         "daughters_mean_abs": float(np.mean(np.abs(angle_errors))) if angle_errors else None,
         "daughters_max_abs": float(np.max(np.abs(angle_errors))) if angle_errors else None,
         "parent_mean_abs": float(np.mean(np.abs(parent_errors))) if parent_errors else None,
-        "parent_max_abs": float(np.max(np.abs(parent_errors))) if parent_errors else None}
+        "parent_max_abs": float(np.max(np.abs(parent_errors))) if parent_errors else None,
+        # both kinds together, for a one-figure summary
+        "median_abs": float(np.median(np.abs(angle_errors + parent_errors))) if angle_errors + parent_errors else None,
+        "max_abs": float(np.max(np.abs(angle_errors + parent_errors))) if angle_errors + parent_errors else None}
     return out

@@ -303,11 +303,10 @@ def _centerline_cases(folder: Path, phantoms: dict) -> list[tuple]:
         run = run_centerlines(phantom.volume, files, seeds=[phantom.truth.seed_point], truth=phantom.truth,
                               progress=False)
         truth = run.report["truth"]
-        found = truth["branch_points"]
-        angles = [abs(e) for m in found["matches"] for e in m["daughter_angle_errors_deg"] + m["parent_angle_errors_deg"]]
+        found, median_angle = truth["branch_points"], truth["angle_error_deg"]["median_abs"]
         rows.append((name, run.report["branches"], f"{found['matched']} of {found['true']}", found["spurious"],
                      truth["axis_distance_voxel"]["mean"], truth["radius_error"]["all"]["mean_percent"],
-                     float(np.median(angles)) if angles else float("nan"), len(run.report["sacs"]),
+                     float("nan") if median_angle is None else median_angle, len(run.report["sacs"]),
                      run.report["seconds"]["extraction"], what))
         print(f"  {name:20s} {rows[-1][1]:>9} branches  branch points {rows[-1][2]}  axis {rows[-1][4]:.3f} voxel  "
               f"radius {rows[-1][5]:+.2f} %")

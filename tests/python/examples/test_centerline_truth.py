@@ -229,6 +229,12 @@ def test_the_exact_axes_score_perfectly_and_a_shifted_copy_by_its_shift():
     assert 0.3 < score["axis_distance_voxel"]["mean"] <= 0.5 + 1e-9
     assert score["radius_error"]["all"]["mean_percent"] == pytest.approx(5.0, abs=0.5)
     assert score["branch_points"]["matched"] == 1
+    # the summary over both kinds of angle is that of the per-match errors
+    (match,) = score["branch_points"]["matches"]
+    every = np.abs(match["daughter_angle_errors_deg"] + match["parent_angle_errors_deg"])
+    assert score["angle_error_deg"]["median_abs"] == pytest.approx(np.median(every), abs=1e-12)
+    assert score["angle_error_deg"]["max_abs"] == pytest.approx(every.max(), abs=1e-12)
+    assert score["angle_error_deg"]["max_abs"] >= score["angle_error_deg"]["daughters_max_abs"]
 
 
 def test_a_missing_branch_point_and_a_bad_voxel_are_reported():
@@ -238,6 +244,7 @@ def test_a_missing_branch_point_and_a_bad_voxel_are_reported():
     trunk = CenterlineTree(exact.points[root], exact.radius[root], [np.arange(len(root))], [-1])
     score = compare_centerlines(truth, trunk, 0.25)
     assert score["branch_points"]["true"] == 1 and score["branch_points"]["matched"] == 0
+    assert score["angle_error_deg"]["median_abs"] is None and score["angle_error_deg"]["max_abs"] is None
     with pytest.raises(meshloom.InputError, match="voxel_mm"):
         compare_centerlines(truth, exact, 0)
     with pytest.raises(meshloom.InputError, match="CenterlineTree"):
