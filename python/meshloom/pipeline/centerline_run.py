@@ -27,14 +27,13 @@ from ..centerline.tree import CenterlineTree
 from ..examples.centerline_truth import compare_centerlines
 from ..examples.phantoms import PhantomTruth
 from ..files import write_text
-from ..image.marching_tetrahedra import marching_tetrahedra
 from ..image.volume import Volume
 from ..io.centerlines import write_centerlines
 from ..io.surfaces import SURFACE_EXTENSIONS, write_surface
 from ..plot.centerlines import plot_centerlines_mip, render_centerlines
 from ..surface.triangle_surface import TriangleSurface
 from .grid_files import Say, silent
-from .vessel_surface import mask_field
+from .vessel_surface import mask_surface
 
 __all__ = ["CenterlineFiles", "CenterlineRun", "centerline_files", "run_centerlines"]
 
@@ -116,8 +115,7 @@ def _vessel_surface(source, boundary: BoundaryField, tree: CenterlineTree) -> Tr
     if boundary.mask is not None and thresholds and thresholds[0] is not None:
         bright = boundary.info.get("bright_vessel", True)
         iso = float(thresholds[0] if bright else thresholds[1])
-        return marching_tetrahedra(source.with_data(mask_field(source, boundary.mask, iso, bright)),
-                                   iso if bright else -iso)
+        return mask_surface(source, boundary.mask, iso, bright)
     return tree.reconstruct()
 
 

@@ -25,7 +25,7 @@ from ..image.volume import Volume
 from ..progress import ProgressArg
 from ..surface.triangle_surface import TriangleSurface
 
-__all__ = ["VesselSurface", "extract_vessel_surface", "mask_field"]
+__all__ = ["VesselSurface", "extract_vessel_surface", "mask_field", "mask_surface"]
 
 # Fraction of the vessel contrast kept between every voxel and the iso-value: vertices stay a few
 # per cent of an edge away from voxel centres, so no triangle degenerates.
@@ -46,6 +46,15 @@ def mask_field(volume: Volume, mask: Volume, iso: float, bright: bool = True) ->
     contrast = float(np.median(field[inside])) - level
     margin = np.float32(max(abs(contrast), 1e-6 * max(abs(level), 1.0)) * _MARGIN)
     return np.where(inside, np.maximum(field, level + margin), np.minimum(field, level - margin))
+
+
+def mask_surface(volume: Volume, mask: Volume, iso: float, bright: bool = True, *, image: Volume | None = None,
+                 progress=None):
+    """The surface of ``mask`` where the image crosses ``iso``: Marching Tetrahedra of mask_field
+    (a bright vessel's wall where it rises through ``iso``, a dark one's where it falls), in
+    ``volume``'s geometry; ``image`` (default ``volume``) the intensities used, e.g. smoothed."""
+    field = mask_field(volume if image is None else image, mask, iso, bright)
+    return marching_tetrahedra(volume.with_data(field), iso if bright else -iso, progress=progress)
 
 
 def _is_bright(volume: Volume, mask: Volume) -> bool:
@@ -163,8 +172,7 @@ def extract_vessel_surface(volume: Volume, seeds, *, seeds_in: str = "physical",
 
         sigma = [smoothing_mm / s for s in volume.spacing[::-1]]  # data axes are k, j, i
         image = volume.with_data(ndimage.gaussian_filter(np.asarray(volume.data, np.float32), sigma))
-    field = mask_field(image, mask, iso, bright)
-    surface = marching_tetrahedra(volume.with_data(field), iso if bright else -iso, progress=progress)
+    surface = mask_surface(volume, mask, iso, bright, image=image, progress=progress)
     seconds["surface"] = time.perf_counter() - started
     distance = None
     if truth is not None:
