@@ -50,13 +50,37 @@ double cylinder_peak_radius(double rho) {
   return 0.5 * (lo + hi);
 }
 
+namespace {
+
+// cylinder_peak_radius(rho) by Newton's method from `start`, a neighbour's peak (a few steps
+// instead of the bisection's ~45), or the bisection itself when Newton does not settle.
+double peak_radius_from(double rho, double start) {
+  double r = start;
+  for (int it = 0; it < 20; ++it) {
+    const double x = r * rho;
+    const double i1 = std::cyl_bessel_i(1.0, x);
+    const double d1 = 0.5 * (std::cyl_bessel_i(0.0, x) + std::cyl_bessel_i(2.0, x));
+    const double d2 = ((x * x + 1) * i1 - x * d1) / (x * x);  // the modified Bessel equation
+    const double ratio = d1 / i1;
+    const double h = rho * ratio - r, slope = rho * rho * (d2 / i1 - ratio * ratio) - 1;
+    const double next = r - h / slope;
+    if (!std::isfinite(next) || next <= 0 || next > rho + 2) break;
+    if (std::abs(next - r) < 1e-13) return next;
+    r = next;
+  }
+  return cylinder_peak_radius(rho);
+}
+
+}  // namespace
+
 double cylinder_radius_from_peak(double peak) {
   require(std::isfinite(peak) && peak >= 0, "cylinder_radius_from_peak: the peak / sigma must be finite and >= 0");
   constexpr double step = 0.005, top = 20;
   // r*(rho) at rho = 0, step, ..., top: rises from 1 (checked once, so the interpolation is an inverse).
   static const std::vector<double> forward = [] {
     std::vector<double> r(std::size_t(std::lround(top / step)) + 1);
-    for (std::size_t n = 0; n < r.size(); ++n) r[n] = cylinder_peak_radius(double(n) * step);
+    r[0] = cylinder_peak_radius(0.0);
+    for (std::size_t n = 1; n < r.size(); ++n) r[n] = peak_radius_from(double(n) * step, r[n - 1]);
     for (std::size_t n = 1; n < r.size(); ++n)
       if (!(r[n] > r[n - 1])) throw std::logic_error("cylinder_peak_radius is not increasing");
     return r;
