@@ -173,3 +173,36 @@ def surface_axes(fig, points: np.ndarray, triangles: np.ndarray, colour, azimuth
     ax.view_init(elev=elevation, azim=azimuth)
     ax.set_axis_off()
     return ax
+
+
+def render_options(backend: str, size, max_triangles) -> tuple[int, int]:
+    """(width, height) of a 3-D picture, with its backend ("auto", "vtk", "matplotlib"), size
+    (16..8192 pixels) and ``max_triangles`` (>= 100) checked: InputError naming the bad one."""
+    if backend not in ("auto", "vtk", "matplotlib"):
+        raise InputError(f"backend must be 'auto', 'vtk' or 'matplotlib', got {backend!r}")
+    try:
+        width, height = (int(v) for v in size)
+    except (TypeError, ValueError):
+        raise InputError(f"size must be (width, height) in pixels, got {size!r}") from None
+    if not (16 <= width <= 8192 and 16 <= height <= 8192):
+        raise InputError(f"size must lie within 16..8192 pixels, got {size!r}")
+    if int(max_triangles) < 100:
+        raise InputError(f"max_triangles must be at least 100, got {max_triangles!r}")
+    return width, height
+
+
+def render_with(backend: str, path: Path, with_vtk, with_matplotlib) -> Path:
+    """Draw the picture ``path`` by ``with_vtk()`` (offscreen VTK) when the backend is "vtk", or
+    "auto" and the wheel has EGL (a VTK failure then falls back), else by ``with_matplotlib()``.
+    Returns the path."""
+    if backend in ("auto", "vtk") and egl_available():
+        try:
+            with_vtk()
+            return path
+        except Exception:
+            if backend == "vtk":
+                raise
+    elif backend == "vtk":
+        raise InputError("the vtk wheel has no EGL render window here: use backend='matplotlib'")
+    with_matplotlib()
+    return path

@@ -18,7 +18,8 @@ from .._core import InputError
 from ..centerline.tree import CenterlineTree
 from ..image.volume import Volume
 from ..surface.triangle_surface import TriangleSurface
-from ._render import egl_available, picture_path, render_png, saved_figure, surface_axes, view_direction, vtk_polydata
+from ._render import (picture_path, render_options, render_png, render_with, saved_figure, surface_axes, view_direction,
+                      vtk_polydata)
 from .image import AXES, SURFACE_COLOUR, draw_mip, mip_figure
 
 __all__ = ["plot_centerlines_mip", "render_centerlines", "RADIUS_COLOURS"]
@@ -182,25 +183,11 @@ def render_centerlines(surface: TriangleSurface, tree: CenterlineTree, path, *, 
     if not isinstance(surface, TriangleSurface) or len(surface.triangles) == 0:
         raise InputError("surface must be a meshloom.surface.TriangleSurface with triangles")
     tree = _check_tree(tree)
-    if backend not in ("auto", "vtk", "matplotlib"):
-        raise InputError(f"backend must be 'auto', 'vtk' or 'matplotlib', got {backend!r}")
+    width, height = render_options(backend, size, max_triangles)
     if not 0 < float(opacity) <= 1:
         raise InputError(f"opacity must lie in (0, 1], got {opacity!r}")
-    try:
-        width, height = (int(v) for v in size)
-    except (TypeError, ValueError):
-        raise InputError(f"size must be (width, height) in pixels, got {size!r}") from None
-    if not (16 <= width <= 8192 and 16 <= height <= 8192):
-        raise InputError(f"size must lie within 16..8192 pixels, got {size!r}")
     path = picture_path(path)
-    if backend in ("auto", "vtk") and egl_available():
-        try:
-            _render_vtk(surface, tree, path, (width, height), azimuth, elevation, float(opacity))
-            return path
-        except Exception:
-            if backend == "vtk":
-                raise
-    elif backend == "vtk":
-        raise InputError("the vtk wheel has no EGL render window here: use backend='matplotlib'")
-    _render_matplotlib(surface, tree, path, (width, height), azimuth, elevation, float(opacity), int(max_triangles))
-    return path
+    return render_with(backend, path,
+                       lambda: _render_vtk(surface, tree, path, (width, height), azimuth, elevation, float(opacity)),
+                       lambda: _render_matplotlib(surface, tree, path, (width, height), azimuth, elevation,
+                                                  float(opacity), int(max_triangles)))

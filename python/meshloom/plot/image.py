@@ -19,7 +19,7 @@ import numpy as np
 from .._core import InputError
 from ..image.volume import Volume
 from ..surface.triangle_surface import TriangleSurface
-from ._render import egl_available, picture_path, render_png, saved_figure, surface_axes, vtk_polydata
+from ._render import picture_path, render_options, render_png, render_with, saved_figure, surface_axes, vtk_polydata
 
 __all__ = ["plot_mip", "draw_mip", "mip_figure", "render_surface"]
 
@@ -147,16 +147,7 @@ def render_surface(surface: TriangleSurface, path, *, size=(800, 600), azimuth: 
         raise InputError("the surface has no triangles: nothing to render")
     if not np.all(np.isfinite(surface.points)):
         raise InputError("the surface has non-finite points")
-    if backend not in ("auto", "vtk", "matplotlib"):
-        raise InputError(f"backend must be 'auto', 'vtk' or 'matplotlib', got {backend!r}")
-    try:
-        width, height = (int(v) for v in size)
-    except (TypeError, ValueError):
-        raise InputError(f"size must be (width, height) in pixels, got {size!r}") from None
-    if not (16 <= width <= 8192 and 16 <= height <= 8192):
-        raise InputError(f"size must lie within 16..8192 pixels, got {size!r}")
-    if int(max_triangles) < 100:
-        raise InputError(f"max_triangles must be at least 100, got {max_triangles!r}")
+    width, height = render_options(backend, size, max_triangles)
     path = picture_path(path)
     colour = np.asarray(colour, dtype=np.float64)
     if colour.shape != (3,) or np.any(colour < 0) or np.any(colour > 1):
@@ -164,14 +155,7 @@ def render_surface(surface: TriangleSurface, path, *, size=(800, 600), azimuth: 
     # Only the used points: a decimated or cut surface may carry unused ones.
     used, triangles = np.unique(surface.triangles, return_inverse=True)
     points, triangles = surface.points[used], triangles.reshape(-1, 3)
-    if backend in ("auto", "vtk") and egl_available():
-        try:
-            _render_vtk(points, triangles, path, (width, height), azimuth, elevation, colour)
-            return path
-        except Exception:
-            if backend == "vtk":
-                raise
-    elif backend == "vtk":
-        raise InputError("the vtk wheel has no EGL render window here: use backend='matplotlib'")
-    _render_matplotlib(points, triangles, path, (width, height), azimuth, elevation, colour, int(max_triangles))
-    return path
+    return render_with(backend, path,
+                       lambda: _render_vtk(points, triangles, path, (width, height), azimuth, elevation, colour),
+                       lambda: _render_matplotlib(points, triangles, path, (width, height), azimuth, elevation, colour,
+                                                  int(max_triangles)))

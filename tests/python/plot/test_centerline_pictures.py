@@ -56,6 +56,11 @@ def test_bad_input_is_refused(tmp_path, tree_phantom):
         render_centerlines(None, tree, tmp_path / "x.png")
     with pytest.raises(meshloom.InputError, match="axis"):
         plot_centerlines_mip(ph.volume, tree, tmp_path / "x.png", axis="z")
+    # the options every 3-D picture checks alike (plot._render.render_options)
+    for options, words in ((dict(backend="povray"), "backend"), (dict(size=(8, 8)), "size"),
+                           (dict(max_triangles=10), "max_triangles")):
+        with pytest.raises(meshloom.InputError, match=words):
+            render_centerlines(surface, tree, tmp_path / "x.png", **options)
 
 
 @pytest.mark.parametrize("picture", ["mip", "matplotlib", "auto"])
